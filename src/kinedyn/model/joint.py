@@ -62,6 +62,32 @@ class _Frozen:
 
     __hash__ = None
 
+    def __reduce__(self):
+        """Pickle (protocol 5), deep-copy and cloudpickle by value: the validated fields as they are.
+
+        Restoring sets the fields directly, without validating and normalising
+        again, so the copy is bit-identical (a unit axis renormalised could
+        change in its last bit).
+        """
+        state = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            state[f.name] = dict(value) if isinstance(value, MappingProxyType) else value
+        return _restore_frozen, (type(self), state)
+
+
+def _restore_frozen(cls, state: dict):
+    """Rebuild a frozen dataclass from :meth:`_Frozen.__reduce__`'s state (arrays read-only again)."""
+    obj = object.__new__(cls)
+    for key, value in state.items():
+        if isinstance(value, np.ndarray):
+            value = value.copy()
+            value.setflags(write=False)
+        elif isinstance(value, dict):
+            value = MappingProxyType(value)
+        object.__setattr__(obj, key, value)
+    return obj
+
 
 @dataclass(frozen=True, eq=False)
 class Link(_Frozen):

@@ -66,6 +66,11 @@ def compile_dynamics(joints, links) -> np.ndarray:
     return dyn
 
 
+def _rebuild(cls, joints, links, base, tool, kwargs):
+    """Unpickle a model (see :meth:`RobotModel.__reduce__`)."""
+    return cls(joints, links, base, tool, **kwargs)
+
+
 class Configs(Mapping):
     """The named configurations: a read-only mapping that hands out copies.
 
@@ -303,6 +308,23 @@ class RobotModel(Immutable):
         return all(np.array_equal(v, other.configs[k]) for k, v in self.configs.items())
 
     __hash__ = None
+
+    def __reduce__(self):
+        """Pickle, deep-copy and cloudpickle by rebuilding from the description.
+
+        The compiled arrays are not pickled: the copy compiles them again from
+        the same joints and links, so it is equal and gives bit-identical results.
+
+        >>> import pickle, kinedyn as kd
+        >>> ur5 = kd.load("ur5")
+        >>> pickle.loads(pickle.dumps(ur5, protocol=5)) == ur5
+        True
+        """
+        configs = {k: v for k, v in self.configs.items() if k != "zero"}
+        kwargs = dict(name=self.name, description=self.description, source=self.source,
+                      convention=self.convention, gravity=self.gravity, configs=configs,
+                      base_name=self.base_name, extras=dict(self.extras))
+        return _rebuild, (type(self), self.joints, self.links, self.base, self.tool, kwargs)
 
     def __repr__(self) -> str:
         mass = sum(k.mass for k in self.links)

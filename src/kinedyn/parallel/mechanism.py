@@ -58,6 +58,11 @@ COORDINATE_NAMES = {(False, "rigid"): ("x", "y", "z", "roll", "pitch", "yaw"), (
                     (True, "rigid"): ("x", "y", "theta"), (True, "point"): ("x", "y")}
 
 
+def _rebuild(cls, legs, kwargs):
+    """Unpickle a mechanism (see :meth:`Mechanism.__reduce__`)."""
+    return cls(legs, **kwargs)
+
+
 @dataclass(frozen=True, eq=False)
 class Leg(_Frozen):
     """One serial leg from the base to the platform.
@@ -360,6 +365,12 @@ class Mechanism(Immutable):
         return all(np.array_equal(v, other.configs[k]) for k, v in self.configs.items())
 
     __hash__ = None
+
+    def __reduce__(self):
+        """Pickle, deep-copy and cloudpickle by rebuilding from the legs and options (as ``replace``)."""
+        kwargs = {k: getattr(self, k) for k in ("planar", "platform", "name", "description", "source")}
+        kwargs["configs"] = dict(self.configs)
+        return _rebuild, (type(self), self.legs, kwargs)
 
     def __repr__(self) -> str:
         kind = "planar" if self.planar else "spatial"
