@@ -1,7 +1,8 @@
-"""Figures (matplotlib, headless-safe): the arm, its workspace, trajectories, interference checks, animations.
+"""Figures (matplotlib, headless-safe) and the browser viewer (viser): the arm, its workspace, trajectories, animations.
 
 ``import kinedyn`` does not import matplotlib, and neither does
-``import kinedyn.viz``: each function imports it when called. See
+``import kinedyn.viz``: each function imports it when called; likewise
+:func:`view` imports viser only when it is called. See
 :mod:`kinedyn.viz._backend` for how figures meet matplotlib (a user's
 backend is never changed; without pyplot, figures live on an Agg canvas).
 """
@@ -11,7 +12,8 @@ from .workspace import WorkspacePlot, WorkspaceSamples, plot_workspace, sample_w
 from .animate import Animation, animate
 from ._backend import save_figure
 from .trajectory_plots import plot_interference, plot_trajectory
+from .view import ViewHandle, view
 
 __all__ = ["plot_arm", "ArmPlot", "DrawnEllipsoid", "LostArrow", "plot_workspace", "WorkspacePlot",
            "sample_workspace", "WorkspaceSamples", "animate", "Animation", "plot_trajectory", "plot_interference",
-           "save_figure"]
+           "save_figure", "view", "ViewHandle"]
