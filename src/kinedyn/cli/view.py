@@ -137,5 +137,9 @@ def view(robot: ViewRobotArg = None, q: QOpt = None, deg: DegOpt = False,
             webbrowser.open(handle.url)
         while not handle.wait(0.5):
             pass
+    except KeyboardInterrupt:
+        handle.close()
+        say("kinedyn view: stopped")
+        raise typer.Exit(130) from None
     finally:
         handle.close()

@@ -95,6 +95,8 @@ def start_server(host: str = LOOPBACK, port=None, label: str = "kinedyn"):
     # a machine without a GPU) half a minute; direct lights without shadows draw at once anywhere.
     server.scene.configure_environment_map(None)
     server.scene.configure_default_lights(True, cast_shadow=False)
+    server.scene.add_light_hemisphere("/fill_light", sky_color=(255, 255, 255), ground_color=(120, 120, 130),
+                                      intensity=1.2)
     if not loopback:
         warnings.warn(f"the viewer listens on {host}: anyone who can reach this machine on port"
                       f" {server.get_port()} can open it (it has no authentication)", KinedynWarning, stacklevel=3)
@@ -109,8 +111,12 @@ def aim_camera(server, lo, hi) -> None:
     centre = 0.5 * (lo + hi)
     span = float(max(np.linalg.norm(hi - lo), 1e-3))
     direction = np.array([1.0, -1.25, 0.75])
-    server.initial_camera.look_at = tuple(centre)
-    server.initial_camera.position = tuple(centre + 1.5 * span * direction / np.linalg.norm(direction))
+    direction /= np.linalg.norm(direction)
+    right = np.cross(direction, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    look = centre - 0.22 * span * right   # the panel covers the right of the page: the arm goes left of centre
+    server.initial_camera.look_at = tuple(look)
+    server.initial_camera.position = tuple(look + 1.35 * span * direction)
 
 
 def stop_server(server) -> None:

@@ -134,10 +134,13 @@ class Playback:
                 scene.add_box(f"/scenario/{k}_{ob.name}", color=(120, 140, 170), dimensions=2.0 * ob.half_extents,
                               position=ob.pose[:3, 3], wxyz=wxyz_of(ob.pose[:3, :3]), opacity=0.85)
         self.points = [p for p in sc.scene.points]
+        if any(isinstance(ob, Plane) for ob in sc.scene.obstacles) and self.session.scene.floor is not None:
+            self.session.scene.floor.visible = False   # the table is the floor
         r = 0.012 * size
         self.peg_nodes = [scene.add_icosphere(f"/scenario/peg_{i}", radius=r, color=(60, 60, 60))
                           for i in range(len(self.points))]
         self._peg_color = [None] * len(self.points)
+        self._block = self._draw_block(scene, r)
         report = result.report
         if report is not None:
             for i, e in enumerate(report.events):
@@ -148,6 +151,34 @@ class Playback:
                 label = scene.add_label(f"/scenario/contact_label_{i}", f"{e.geometry} {e.kind} t={e.time:.3g}s",
                                         position=where + np.array([0.0, 0.0, 0.04 * size]), visible=False)
                 self._markers.append((e, node, label))
+
+    def _draw_block(self, scene, r):
+        """The block the tool carries: a box above the pegs on the tool, and a cylinder down to each peg tip."""
+        tips = np.array([p.position for p in self.points if p.link == "tool"])
+        if not len(tips) or np.mean(tips[:, 2]) <= 0:
+            return None
+        z = float(np.mean(tips[:, 2]))
+        lo, hi = tips[:, :2].min(axis=0) - 2.5 * r, tips[:, :2].max(axis=0) + 2.5 * r
+        box_local = np.eye(4)
+        box_local[:3, 3] = [*(0.5 * (lo + hi)), 0.25 * z]
+        node = scene.add_box("/scenario/block", color=(200, 90, 60), dimensions=(*(hi - lo), 0.5 * z), opacity=0.9)
+        pegs = [scene.add_box(f"/scenario/peg_body_{i}", color=(110, 110, 110), dimensions=(1.2 * r, 1.2 * r, 0.5 * z))
+                for i in range(len(tips))]
+        peg_local = []
+        for t in tips:
+            T = np.eye(4)
+            T[:3, 3] = [t[0], t[1], 0.75 * z]
+            peg_local.append(T)
+        return node, box_local, pegs, peg_local
+
+    def _move_block(self, q) -> None:
+        if self._block is None:
+            return
+        node, box_local, pegs, peg_local = self._block
+        tool = self.session.robot.fk(q)
+        for n_, local in [(node, box_local)] + list(zip(pegs, peg_local)):
+            P = tool @ local
+            n_.position, n_.wxyz = P[:3, 3], wxyz_of(P[:3, :3])
 
     def _event_point(self, e) -> np.ndarray:
         robot = self.session.robot
@@ -204,6 +235,7 @@ class Playback:
             s = rep.samples
             clearance = {name: float(np.interp(t, s.times, s.clearance[i])) for i, name in enumerate(s.names)}
         with self.server.atomic():
+            self._move_block(q)
             for i, (p, node) in enumerate(zip(self.points, self.peg_nodes)):
                 T = robot.fk(q, link=p.link)
                 node.position = T[:3, :3] @ p.position + T[:3, 3]

@@ -31,7 +31,7 @@ FORCE = (224, 138, 0)
 LOST_LINEAR = (208, 52, 44)
 LOST_ANGULAR = (142, 68, 173)
 #: Drawn semi-axes of the ellipsoids (largest bounded one) and lost-direction arrows, as fractions of the arm's size.
-ELLIPSOID_SIZE = 0.25
+ELLIPSOID_SIZE = 0.18
 ARROW_SIZE = 0.3
 #: An unbounded force axis is drawn this many times the largest bounded one.
 UNBOUNDED_DRAWN = 1.8
@@ -158,12 +158,13 @@ class ArmScene:
         g = arm_geometry(robot, q)
         cyl, ball = _unit_meshes()
         scene = server.scene
+        self.floor = None
         if floor:
             lo, hi = g.extent()
             z0 = min(0.0, float(g.frames[0, 0, 2, 3]))
             width = 2.0 * size
             cell = 10 ** np.floor(np.log10(width / 4)) / 2
-            scene.add_grid("/floor", width=width, height=width, cell_size=float(cell), section_size=float(5 * cell),
+            self.floor = scene.add_grid("/floor", width=width, height=width, cell_size=float(cell), section_size=float(5 * cell),
                            position=(0.0, 0.0, z0), plane_color=(250, 250, 250), plane_opacity=0.6)
         axes = 0.12 * size
         self.base = scene.add_frame(f"{prefix}/base_frame", axes_length=axes, axes_radius=axes / 20, visible=frames)
