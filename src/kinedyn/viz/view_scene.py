@@ -32,7 +32,7 @@ LOST_LINEAR = (208, 52, 44)
 LOST_ANGULAR = (142, 68, 173)
 #: Drawn semi-axes of the ellipsoids (largest bounded one) and lost-direction arrows, as fractions of the arm's size.
 ELLIPSOID_SIZE = 0.18
-ARROW_SIZE = 0.3
+ARROW_SIZE = 0.4
 #: An unbounded force axis is drawn this many times the largest bounded one.
 UNBOUNDED_DRAWN = 1.8
 
@@ -198,9 +198,9 @@ class ArmScene:
                 else:
                     h = scene.add_mesh_trimesh(name, v.mesh)
                 self.meshes.append((v, h))
-        self.velocity = scene.add_icosphere(f"{prefix}/velocity_ellipsoid", radius=1.0, color=VELOCITY, opacity=0.35,
+        self.velocity = scene.add_icosphere(f"{prefix}/velocity_ellipsoid", radius=1.0, color=VELOCITY, opacity=0.22,
                                             subdivisions=3)
-        self.force = scene.add_icosphere(f"{prefix}/force_ellipsoid", radius=1.0, color=FORCE, opacity=0.25,
+        self.force = scene.add_icosphere(f"{prefix}/force_ellipsoid", radius=1.0, color=FORCE, opacity=0.18,
                                          subdivisions=3)
         self.lost = None
         self.label = scene.add_label(f"{prefix}/singular_label", "SINGULAR", visible=False)
@@ -264,7 +264,7 @@ class ArmScene:
         pts, colors = np.array(pts, dtype=np.float32), np.array(colors, dtype=np.uint8)
         if self.lost is None:
             self.lost = self.server.scene.add_arrows(
-                f"{self.prefix}/lost_directions", pts, colors, shaft_radius=0.012 * self.size,
-                head_radius=0.03 * self.size, head_length=0.06 * self.size)
+                f"{self.prefix}/lost_directions", pts, colors, shaft_radius=0.016 * self.size,
+                head_radius=0.04 * self.size, head_length=0.08 * self.size)
         else:
             self.lost.points, self.lost.colors, self.lost.visible = pts, colors, True
