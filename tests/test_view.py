@@ -401,3 +401,10 @@ def test_viewer_docs_page_code_runs():
     namespace = {"__name__": "viewer_docs"}
     for i, block in enumerate(blocks):
         exec(compile(block, f"docs/viewer.md python block {i + 1}", "exec"), namespace)
+
+
+def test_importing_kinedyn_does_not_import_viser():
+    """viser (and trimesh) are imported only when a viewer starts: `import kinedyn.viz` stays light."""
+    code = "import sys, kinedyn, kinedyn.viz; print(sorted(m for m in ('viser', 'trimesh', 'websockets') if m in sys.modules))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.strip() == "[]", out.stderr
