@@ -114,7 +114,6 @@ def _mesh_urdf(tmp_path, filenames):
 
     (tmp_path / "meshes").mkdir()
     trimesh.creation.box(extents=[0.1, 0.2, 0.3]).export(tmp_path / "meshes" / "box.stl")
-    (tmp_path.parent / "outside.stl").write_bytes((tmp_path / "meshes" / "box.stl").read_bytes())
     links = ""
     origins = {}
     for k, (link, fname) in enumerate(zip(["pedestal", "l1", "l1b", "l2", "flange", "tcp"], filenames)):
@@ -151,6 +150,7 @@ def test_meshes_are_never_read_outside_the_urdf_folder_or_fetched(tmp_path):
     sub.mkdir()
     path, _ = _mesh_urdf(sub, ["../outside.stl", f"{tmp_path}/outside.stl", "http://example.com/box.stl",
                                "meshes/missing.stl", "meshes/box.stl", "file:///etc/hostname"])
+    (tmp_path / "outside.stl").write_bytes((sub / "meshes" / "box.stl").read_bytes())
     found = urdf_visuals(kd.load(path))
     assert [v.link for v in found.visuals] == ["flange"]
     notes = " | ".join(found.notes)
@@ -408,3 +408,22 @@ def test_importing_kinedyn_does_not_import_viser():
     code = "import sys, kinedyn, kinedyn.viz; print(sorted(m for m in ('viser', 'trimesh', 'websockets') if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0 and out.stdout.strip() == "[]", out.stderr
+
+
+def test_view_command_motions_from_csv_waypoints_and_simulation(tmp_path):
+    """--traj reads a trajectory CSV, --via interpolates the waypoints, --simulate integrates from rest."""
+    from kinedyn.cli.view import _motion
+    from kinedyn.trajectory import joint
+
+    arm = kd.load("planar2r")
+    traj = joint([[0.0, 0.0], [1.0, -0.5]], [0.0, 2.0])
+    traj.to_csv(tmp_path / "t.csv", 0.01, arm)
+    read = _motion(arm, str(tmp_path / "t.csv"), None, "quintic", None, None, None, False)
+    assert np.allclose(read.q[50], traj.sample(0.5)[0], atol=1e-12)
+    via = _motion(arm, None, "zero; stretched", "cubic", 2.0, None, None, False)
+    assert np.allclose(via.sample(2.0)[0], arm.configs["stretched"]) and via.duration == 2.0
+    sim = _motion(arm, None, None, "quintic", None, 0.4, np.array([0.5, 0.0]), False)
+    assert np.isclose(sim.t[-1], 0.4) and np.allclose(sim.q[0], [0.5, 0.0])
+    assert sim.success and not np.allclose(sim.q[-1], sim.q[0])   # it falls under gravity
+    with pytest.raises(ArgumentError, match="--simulate"):
+        _motion(arm, None, None, "quintic", None, 100.0, np.zeros(2), False)

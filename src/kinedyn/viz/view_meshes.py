@@ -68,7 +68,7 @@ class UrdfVisuals:
 
 def _floats(text, count, default):
     if text is None:
-        return np.array(default, dtype=float)
+        return None if default is None else np.array(default, dtype=float)
     try:
         v = np.array([float(x) for x in text.split()])
     except ValueError:
