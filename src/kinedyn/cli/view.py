@@ -15,8 +15,10 @@ import typer
 
 from ..errors import ArgumentError
 from .app import app
-from .common import BaseOpt, DegOpt, QOpt, TipOpt, load_robot, parse_q, say
+from .common import BaseOpt, DegOpt, TipOpt, load_robot, parse_q, say
 
+ViewQOpt = Annotated[Optional[str], typer.Option(
+    "--q", help="First configuration: joint values, comma-separated (rad, m), or a name. Default: ready, else zero.")]
 ViewRobotArg = Annotated[Optional[str], typer.Argument(
     metavar="ROBOT", help="Built-in robot or mechanism name, or a robot / mechanism file (not with --scenario).")]
 
@@ -53,7 +55,7 @@ def _motion(r, traj, via, method, duration, simulate, q0, deg):
 
 
 @app.command()
-def view(robot: ViewRobotArg = None, q: QOpt = None, deg: DegOpt = False,
+def view(robot: ViewRobotArg = None, q: ViewQOpt = None, deg: DegOpt = False,
          port: Annotated[Optional[int], typer.Option("--port", help="Port to serve on (default: a free one).")] = None,
          host: Annotated[str, typer.Option(
              "--host", help="Address to listen on. 127.0.0.1 (default): this machine only; 0.0.0.0: the network"

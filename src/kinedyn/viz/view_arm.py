@@ -152,7 +152,8 @@ class ArmSession:
             self.show_gizmo.on_update(lambda _e: self._gizmo_visibility())
             self.show_ellipsoids.on_update(lambda _e: self.refresh())
             if self.scene.meshes:
-                self.show_meshes = gui.add_checkbox("meshes", initial_value=True)
+                self.show_meshes = gui.add_checkbox("meshes", initial_value=True,
+                                                    hint="The URDF's meshes (off: the stick figure)")
                 self.show_meshes.on_update(lambda _e: self._mesh_visibility())
             self.ik_panel = gui.add_html("")
         with gui.add_folder("Read-outs"):
@@ -314,8 +315,7 @@ class ArmSession:
         self.gizmo.visible = bool(self.show_gizmo.value)
 
     def _mesh_visibility(self) -> None:
-        for _v, h in self.scene.meshes:
-            h.visible = bool(self.show_meshes.value)
+        self.scene.show_meshes(self.show_meshes.value)
 
     # -- life ------------------------------------------------------------------------------------------------------
     def attach(self, playback) -> None:

@@ -5,7 +5,7 @@ Links are capsules along the stick figure of :func:`~kinedyn.viz._geometry.arm_g
 ball at each corner), joints are short thick cylinders along their axes
 (orange: revolute, purple: prismatic) with the axis drawn through them as a
 thin line. A URDF's visual meshes, when it has them, are drawn on the link
-frames as well (:mod:`.view_meshes`), the capsules then thinner. On the tool
+frames instead (:mod:`.view_meshes`), with the joint axes; a switch brings the stick figure back. On the tool
 go its frame, the translational velocity ellipsoid (green) and force
 ellipsoid (orange) scaled to the arm's size, and at a singularity the lost
 directions as double arrows (red: linear, purple: angular).
@@ -169,7 +169,7 @@ class ArmScene:
         axes = 0.12 * size
         self.base = scene.add_frame(f"{prefix}/base_frame", axes_length=axes, axes_radius=axes / 20, visible=frames)
         self.tool = scene.add_frame(f"{prefix}/tool_frame", axes_length=axes, axes_radius=axes / 20, visible=frames)
-        r = self.radius * (0.35 if visuals else 1.0)
+        r = self.radius
         self.link_radius = r
         nseg = g.polyline.shape[1] - 1
         p, w, s = self._segments(g, r)
@@ -198,6 +198,7 @@ class ArmScene:
                 else:
                     h = scene.add_mesh_trimesh(name, v.mesh)
                 self.meshes.append((v, h))
+        self.show_meshes(bool(self.meshes))
         self.velocity = scene.add_icosphere(f"{prefix}/velocity_ellipsoid", radius=1.0, color=VELOCITY, opacity=0.22,
                                             subdivisions=3)
         self.force = scene.add_icosphere(f"{prefix}/force_ellipsoid", radius=1.0, color=FORCE, opacity=0.18,
@@ -205,6 +206,14 @@ class ArmScene:
         self.lost = None
         self.label = scene.add_label(f"{prefix}/singular_label", "SINGULAR", visible=False)
         self.nseg = nseg
+
+    def show_meshes(self, on: bool) -> None:
+        """Meshes (with the joint axes), or the stick figure of capsules and joints."""
+        on = bool(on and self.meshes)
+        for _v, h in self.meshes:
+            h.visible = on
+        for node in (self.links, self.corners, self.joints):
+            node.visible = not on
 
     def _segments(self, g, r):
         pts = g.polyline[0]
