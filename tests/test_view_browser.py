@@ -212,3 +212,16 @@ def test_page_stays_on_this_machine_and_logs_no_error(browser_page):
     assert page.requests and page.outside == [], page.outside
     assert page.errors == [], page.errors
     assert page.viewer.session.worker.errors == []
+
+
+def test_without_a_browser_the_tests_skip_or_fail_under_ci(monkeypatch):
+    """No chromium: a skip that says how to install it; with CI=true a failure instead."""
+    import test_view_browser as me
+
+    monkeypatch.setattr(me, "CHROMIUM", "/nonexistent/chromium")
+    monkeypatch.delenv("CI", raising=False)
+    with pytest.raises(pytest.skip.Exception, match="apt-get install chromium"):
+        me._need_browser()
+    monkeypatch.setenv("CI", "true")
+    with pytest.raises(pytest.fail.Exception, match="apt-get install chromium"):
+        me._need_browser()
