@@ -185,9 +185,12 @@ class ArmSession:
             for i, s in enumerate(self.sliders):
                 lo, hi = slider_range(self.robot, i, self.scene.size)
                 f = self._factor(i)
-                step = 0.1 if f != 1.0 else (1e-3 if self.revolute[i] else 10 ** np.floor(np.log10(max(hi - lo, 1e-6) / 1000)))
+                if f != 1.0:
+                    step = 0.1
+                else:
+                    step = 1e-3 if self.revolute[i] else 10 ** np.floor(np.log10(max(hi - lo, 1e-6) / 1000))
                 s.min, s.max, s.step = lo * f, hi * f, float(step)
-                s.value = float(np.clip(self.q[i] * f, lo * f, hi * f))
+                s.value = _on_step(float(np.clip(self.q[i] * f, lo * f, hi * f)), float(step))
         finally:
             self._syncing = False
 

@@ -145,7 +145,7 @@ class MechanismSession:
                 f = self._factor(revolute)
                 s.min, s.max = lo * f, hi * f
                 s.step = 0.1 if f != 1.0 else 1e-3
-                s.value = float(np.clip(self.q[j] * f, lo * f, hi * f))
+                s.value = _on_step(float(np.clip(self.q[j] * f, lo * f, hi * f)), s.step)
         finally:
             self._syncing = False
 
