@@ -95,14 +95,16 @@ HAND_LINKS = ["forearm", link_xml("palm", 0.4, (0, 0, 0.05), inertia=(1e-3, 0, 0
 
 
 def test_branches_give_the_chain_to_the_tip_and_merge_rigid_branches(tmp_path, rng):
-    """A hand: tip picks the finger; other fingers are dropped, the rigid camera merges into the palm."""
+    """A hand: tip picks the finger; the other finger (held at 0) and the rigid camera merge into the palm."""
     path = write(tmp_path, robot_xml(HAND_LINKS, HAND))
     with pytest.raises(ModelError, match="candidate tip links camera, f1_tip, f2_tip") as err:
         kd.load(path)
     assert str(path) in str(err.value)
     robot = kd.load(path, tip="f1_tip")
     assert robot.joint_names == ("wrist", "f1_base", "f1_mid")
-    assert robot.extras["dropped_joints"] == ["f2_base", "f2_mid"]
+    assert robot.extras["dropped_joints"] == []
+    assert robot.extras["merged_branches"] == ["f2_base (revolute, held at 0) → link palm",
+                                               "f2_mid (revolute, held at 0) → link palm"]
     assert "camera_mount → link palm" in robot.extras["merged_fixed_joints"]
     assert robot.links[0].mass == pytest.approx(0.5, abs=1e-15)
     assert robot.links[0].com == pytest.approx((0.4 * np.array([0, 0, 0.05]) + 0.1 * (

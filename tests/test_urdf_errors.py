@@ -107,14 +107,15 @@ def test_unreadable_and_missing_files(tmp_path):
 
 
 def test_off_chain_parts_are_dropped_not_errors(tmp_path):
-    """Floating, planar and mimic joints, and a non-physical inertia, off the chain: dropped, not errors."""
+    """Floating and planar joints, and a non-physical inertia, off the chain: dropped; a mimic branch is held at 0."""
     joints = [*chain(), joint("float", "floating", "base", "object"), joint("slide", "planar", "l1", "plate"),
               joint("copy", "revolute", "l1", "twin", extra='<mimic joint="j2"/>')]
     bad = link_xml("object", -1.0, inertia=(-1, 0, 0, 1, 0, 1))
     path = write(tmp_path, robot_xml([*TWO, bad, "plate", "twin"], joints))
     robot = kd.load(path, tip="l2")
     assert robot.joint_names == ("j1", "j2")
-    assert robot.extras["dropped_joints"] == ["float", "slide", "copy"]
+    assert robot.extras["dropped_joints"] == ["float", "slide"]
+    assert robot.extras["merged_branches"] == ["copy (revolute, held at 0) → link l1"]
     with pytest.raises(ModelError, match="joint 'float': floating joints are not supported"):
         kd.load(path, tip="object")
 

@@ -8,6 +8,7 @@ first argument: ``robot.jacobian(q)`` is ``kinedyn.kinematics.jacobian(robot, q)
 from __future__ import annotations
 
 from . import analysis, dynamics, kinematics
+from . import model as _model
 from .model import RobotModel
 from .model import dh as _dh
 from .model import robot_file as _robot_file
@@ -81,3 +82,11 @@ class Robot(RobotModel):
     composite_jacobian = dynamics.composite_jacobian
     kinetic_energy = dynamics.kinetic_energy
     potential_energy = dynamics.potential_energy
+    # <peers facade>: what users of Pinocchio and Robotics Toolbox reach for next
+    hessian = analysis.hessian
+    manipulability_gradient = analysis.manipulability_gradient
+    task_inertia = analysis.task_inertia
+    com = dynamics.com
+    com_jacobian = dynamics.com_jacobian
+    with_payload = _model.with_payload
+    lock = _model.lock

@@ -11,11 +11,21 @@ one), a joint ``j`` moves everything beyond it rigidly, so
 *Modern Robotics*, 2017, sec. 5.1; the prismatic cases come out right
 because ``w`` is zero for a prismatic joint). ``dv_i/dq_j`` is the second
 derivative ``d^2 p / dq_i dq_j``, symmetric in ``i, j``.
+
+:func:`hessian` is the public face (``robot.hessian(q)``): it validates ``q``,
+``link`` and ``point`` and applies :func:`jacobian_derivatives` to the Jacobian
+of the whole batch. It is Pinocchio's kinematic Hessian
+(``getJointKinematicHessian`` with ``LOCAL_WORLD_ALIGNED``) of the link frame,
+re-indexed: Pinocchio's tensor ``Hp`` (6, k, k) has ``Hp[:, i, j] = H[j, :, i]``
+(rows ``[v; w]`` in both).
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from .._validate import as_array, as_q
+from ..kinematics import jacobian
 
 
 def cross(a, b) -> np.ndarray:
@@ -59,3 +69,51 @@ def jacobian_derivatives(J) -> np.ndarray:
     H = np.concatenate([dv, dw], axis=3)                # (N, j, i, 6)
     H = np.swapaxes(H, 2, 3)                            # (N, j, 6, i)
     return H[0] if single else H
+
+
+def hessian(robot, q, link=None, point=None) -> np.ndarray:
+    """The kinematic Hessian: ``H[i] = dJ/dq_i``, the derivative of the geometric Jacobian by each joint.
+
+    ``J`` is the base-frame Jacobian of ``link`` (or of a ``point`` fixed on
+    it), rows ``[v; w]``, as :func:`kinedyn.kinematics.jacobian` gives it;
+    ``H[i, :, j] = d J[:, j] / dq_i``. The linear rows are the second
+    derivatives of the point's position, ``H[i, :3, j] = d^2 p / dq_i dq_j``
+    (symmetric in ``i, j``); the time derivative of the Jacobian is
+    ``Jdot = sum_i H[i] qd_i``. Closed form from the Jacobian's own columns (see
+    the module docstring), so it costs one Jacobian and a few vector products.
+
+    Parameters
+    ----------
+    robot : Robot
+    q : array_like, shape (n,) or (N, n), or str
+    link : int, str or None
+        0..n, a link name, or ``None``/``"tool"`` (default) for the tool.
+    point : array_like, shape (3,), optional
+        A point fixed on the link, in the link's frame; default its origin.
+
+    Returns
+    -------
+    ndarray, shape (k, 6, k) or (N, k, 6, k)
+        ``k = min(link, n)`` joints move the link (the columns of its Jacobian);
+        ``k = n`` for the tool.
+
+    Raises
+    ------
+    ShapeError, NonFiniteError, ArgumentError
+        For a bad ``q``, ``point`` or ``link``.
+
+    Examples
+    --------
+    The two-link arm stretched out: turning joint 2 swings column 1's
+    velocity back along the arm, ``d(z x r)/dq2 = z x (z x r2) = -r2``:
+
+    >>> import kinedyn as kd
+    >>> arm = kd.load("planar2r")
+    >>> H = arm.hessian([0.0, 0.0])
+    >>> H.shape, H[1, :2, 0], H[1, :2, 1]
+    ((2, 6, 2), array([-1.,  0.]), array([-1.,  0.]))
+    """
+    Q, batched = as_q(robot, q)
+    pt = None if point is None else as_array(point, "point", (3,))
+    J = jacobian(robot, Q if batched else Q[0], link, pt)
+    return jacobian_derivatives(J)

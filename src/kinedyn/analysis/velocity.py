@@ -7,6 +7,11 @@ says which, and returns the rates anyway: the exact ones, the minimum-norm
 ones, or the least-squares ones, with the self-motions (null space of ``J``)
 and the task directions the arm cannot produce here (the complement of the
 range of ``J``). The rank decision is :class:`~kinedyn.analysis.rank.Decomposition`'s.
+
+``secondary=`` resolves the redundancy: a self-motion along the projected
+gradient of an objective (manipulability, distance from the joint limits, or
+the user's own) is added to the rates without changing the twist; see
+:mod:`kinedyn.analysis.redundancy`.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ from .._validate import as_float_array, check_finite
 from ..errors import ArgumentError
 from ._result import Result, num, vec
 from .rank import decompose_batch, sign_fixed
+from .redundancy import check_gain, null_space_step, secondary_gradient, secondary_name
 from .rows import TWIST_ROWS, describe_direction, select_task, tidy_basis
 from .task import generic_task, task_jacobian
 
@@ -68,6 +74,20 @@ class VelocitySolution(Result):
     generic_rank : int
         The rank of this task's Jacobian at almost every configuration;
         ``rank < generic_rank`` means the arm is singular here.
+    secondary : {"manipulability", "limits", "function"} or None
+        The secondary objective whose gradient the self-motion follows (``None``: none asked for).
+    secondary_gradient : ndarray (n,) or None
+        ``grad phi`` of that objective at ``q``.
+    secondary_qd : ndarray (n,) or None
+        The self-motion added to the rates, ``k N (N^T W N)^-1 N^T grad phi``;
+        ``qd - secondary_qd`` is the solution without it. ``J secondary_qd = 0``
+        to rounding, so the twist (and ``residual``) are those without it.
+    secondary_gain : float
+        ``k``.
+    objective_rate : float or None
+        ``grad phi . secondary_qd``: how fast the self-motion improves the
+        objective (>= 0 for ``k >= 0``; the task part ``grad phi . (qd - secondary_qd)``
+        comes on top). 0 when the task leaves no self-motion.
     """
 
     status: str
@@ -88,6 +108,11 @@ class VelocitySolution(Result):
     weighted: bool
     joints: int
     generic_rank: int
+    secondary: str | None = None
+    secondary_gradient: np.ndarray | None = None
+    secondary_qd: np.ndarray | None = None
+    secondary_gain: float = 0.0
+    objective_rate: float | None = None
 
     @property
     def consistent(self) -> bool:
@@ -110,8 +135,9 @@ class VelocitySolution(Result):
             else:
                 why = f"{self.joints} joints drive a task of rank {self.rank}"
             more = f"any combination of the {d} self-motions" if d > 1 else "any multiple of the self-motion"
-            text = (f"This twist can be produced in infinitely many ways; {why}. The minimum-norm rates are"
-                    f" shown; adding {more} leaves the twist unchanged.")
+            shown = "The minimum-norm rates are shown" if self.secondary is None else "Shown: the minimum-norm rates"
+            text = (f"This twist can be produced in infinitely many ways; {why}. {shown}; adding {more} leaves"
+                    " the twist unchanged.")
         else:
             miss = float(np.linalg.norm(self.residual))
             off = -self.residual / miss if miss > 0 else self.residual
@@ -123,6 +149,15 @@ class VelocitySolution(Result):
                      " within a hair of a singularity.")
         if self.damping:
             text += f" Damped least squares (lambda = {num(self.damping)}): qd is not exact."
+        if self.secondary is not None:
+            what = {"manipulability": "the manipulability", "limits": "the distance from the joint limits",
+                    "function": "the given objective"}[self.secondary]
+            if d:
+                size = num(np.linalg.norm(self.secondary_qd), 3)
+                text += (f" A self-motion (|qd| {size}) is added to them to increase {what} at rate"
+                         f" {num(self.objective_rate, 3)}; the twist is unchanged.")
+            else:
+                text += f" No self-motion is left here, so {what} cannot be improved without changing the twist."
         return text
 
     def _rowidx(self) -> tuple:
@@ -143,6 +178,9 @@ class VelocitySolution(Result):
             lines.append(f"  self-motion {vec(col)}")
         for col in self.unreachable.T:
             lines.append(f"  unreachable: {describe_direction(col, self._rowidx())}")
+        if self.secondary is not None:
+            lines.append(f"  secondary {self.secondary}: self-motion {vec(self.secondary_qd)},"
+                         f" objective rate {num(self.objective_rate, 3)}")
         lines.append("  " + self.explain() + ")")
         return "\n".join(lines)
 
@@ -181,7 +219,7 @@ def check_damping(damping) -> float:
 
 
 def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=None, weights=None,
-                   frame="base", tol=None):
+                   frame="base", tol=None, secondary=None, secondary_gain=1.0):
     """Joint rates that produce ``twist`` at ``q``, and whether there are none, one or infinitely many.
 
     Solves ``J(q) qd = twist`` (the lecture's velocity relation, read
@@ -213,6 +251,15 @@ def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=No
         ``J L^-T`` with ``W = L L^T``.
     tol : float, optional
         Relative rank tolerance, default :data:`~kinedyn.analysis.rank.RANK_TOL` (1e-9).
+    secondary : {"manipulability", "limits"} or callable, optional
+        Redundancy resolution: add the self-motion ``k N (N^T W N)^-1 N^T grad phi``
+        (gradient projection) that increases an objective ``phi`` without
+        changing the twist: ``"manipulability"`` (Yoshikawa's ``w`` of these
+        task rows), ``"limits"`` (the distance from the joint limits,
+        Siciliano eq. 3.55), or ``f(q) -> grad phi`` (n,) for your own (see
+        :mod:`kinedyn.analysis.redundancy`). Joints after ``link`` stay at zero.
+    secondary_gain : float
+        ``k`` (rad/s per unit of gradient), default 1.
 
     Returns
     -------
@@ -225,6 +272,13 @@ def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=No
     ('infinite', array([0.4, 0.2]), array([-0.447214,  0.894427]))
     >>> arm.solve_velocity(arm.configs["stretched"], [1.0, 0.0], rows="xy").status
     'inconsistent'
+
+    The Panda holding its tool still while its joints move away from their limits:
+
+    >>> panda = kd.load("panda")
+    >>> still = panda.solve_velocity("ready", [0.0] * 6, secondary="limits")
+    >>> bool(abs(panda.jacobian("ready") @ still.qd).max() < 1e-12), still.objective_rate > 0
+    (True, True)
     """
     task = task_jacobian(robot, q, link, point, frame, rows)
     N, n, kc = len(task.Q), robot.n, task.kc
@@ -234,6 +288,14 @@ def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=No
     J = task.J
     Jw = J if L is None else np.swapaxes(np.linalg.solve(L, np.swapaxes(J, 1, 2)), 1, 2)  # J L^-T
     g = generic_task(robot, task.k, task.point, frame, task.rows).rank
+    name = secondary_name(secondary)
+    if name is not None:
+        gain = check_gain(secondary_gain)
+        if name == "manipulability" and frame != "base" and task.rows != (0, 1, 2, 3, 4, 5):
+            raise ArgumentError("secondary: 'manipulability' of selected rows is taken in the base frame;"
+                                " use frame='base' (or all six rows)")
+        grads = secondary_gradient(robot, task.Q, secondary, task.rows, task.link, task.point)
+        W = None if L is None else L @ L.T
     out = []
     for i, dec in enumerate(decompose_batch(Jw, tol)):
         t = T[i]
@@ -249,8 +311,17 @@ def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=No
         qd[:kc] = x
         null = np.zeros((n, N_.shape[1]))
         null[:kc] = sign_fixed(N_)
+        extra = {}
+        if name is not None:
+            grad = grads[i]
+            step = np.zeros(n)
+            step[:kc] = gain * null_space_step(N_, grad[:kc], W)
+            qd = qd + step
+            x = qd[:kc]
+            extra = dict(secondary=name, secondary_gradient=grad.copy(), secondary_qd=step, secondary_gain=gain,
+                         objective_rate=float(grad @ step))
         sol = VelocitySolution(status, qd, r, null, tidy_basis(dec.unreachable(), task.rows), J[i] @ x - t, t.copy(),
                                task.labels, dec.s.copy(), dec.margin, cmargin, dec.borderline, dec.condition,
-                               dec.tol, lam, L is not None, kc, g)
+                               dec.tol, lam, L is not None, kc, g, **extra)
         out.append(sol)
     return out if task.batched else out[0]

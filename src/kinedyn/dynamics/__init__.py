@@ -12,6 +12,7 @@ The lecture's equation of motion, in kinedyn's sign convention::
 :func:`gravity_torques`            ``G(q)``
 :func:`friction_torques`           ``tau_friction(qd)``
 :func:`composite_jacobian`         ``Jbar(q)``
+:func:`com`, :func:`com_jacobian`  centre of mass of the arm and its Jacobian
 :func:`kinetic_energy`,            energies (rotor inertia included)
 :func:`potential_energy`
 :func:`lagrange`                   symbolic ``M``, ``C``, ``G`` by Euler–Lagrange (sympy)
@@ -20,6 +21,7 @@ The lecture's equation of motion, in kinedyn's sign convention::
 =================================  ====================================================
 """
 
+from .com import com, com_jacobian
 from .composite_jacobian import composite_jacobian
 from .controllers import computed_torque, pd
 from .coriolis import coriolis
@@ -34,4 +36,4 @@ from .simulate import SimulationResult, simulate
 
 __all__ = ["rnea", "fdyn", "inertia", "coriolis", "gravity_torques", "friction_torques", "composite_jacobian",
            "kinetic_energy", "potential_energy", "lagrange", "LagrangeModel", "NumericDynamics", "simulate",
-           "SimulationResult", "computed_torque", "pd"]
+           "SimulationResult", "computed_torque", "pd", "com", "com_jacobian"]

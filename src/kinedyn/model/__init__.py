@@ -2,5 +2,8 @@
 
 from .joint import Joint, Link
 from .model import RobotModel
+# <peers: model transforms>
+from .lock import lock
+from .payload import Payload, with_payload
 
-__all__ = ["Joint", "Link", "RobotModel"]
+__all__ = ["Joint", "Link", "RobotModel", "lock", "with_payload", "Payload"]

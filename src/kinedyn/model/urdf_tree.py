@@ -17,7 +17,13 @@ form of :mod:`kinedyn.model.joint`:
 * every link rigidly attached to a chain link (fixed joints only, on or off
   the path) has its mass, centre of mass and inertia merged into that link
   (composite body, parallel-axis theorem, :func:`composite_inertia`);
-* moving joints off the path, and everything below them, are dropped.
+* branches off the chain through moving joints (a gripper's fingers below the
+  tip, a second arm off the torso) are held at ``q = 0`` (a mimic joint too)
+  and their masses merged the same way into the chain link they hang from, so
+  the arm's dynamics carry them (``extras["merged_branches"]``); hanging from
+  the base, they do not move and leave the dynamics; branches through floating
+  or planar joints (free or unsupported bodies) are dropped
+  (``extras["dropped_joints"]``).
 """
 
 from __future__ import annotations
@@ -179,6 +185,19 @@ class Tree:
                     stack.append(j.child)
         return poses
 
+    def attached(self, start: str, skip) -> dict:
+        """Links carried by ``start``'s body → pose in its frame: every joint followed except those named in
+        ``skip`` and floating/planar ones, moving joints held at ``q = 0``."""
+        poses, stack = {start: np.eye(4)}, [start]
+        while stack:
+            name = stack.pop()
+            for j in self.children[name]:
+                if j.name in skip or j.type in UNSUPPORTED:
+                    continue
+                poses[j.child] = poses[name] @ j.origin
+                stack.append(j.child)
+        return poses
+
     def default_tip(self, start: str) -> str:
         """The only leaf below ``start`` reached through a moving joint, or an error listing the candidates."""
         leaves = []
@@ -256,7 +275,7 @@ def chain_model(tree: Tree, tip=None, base=None, link_frames=None) -> dict:
 
     Returns a dict with ``joints``, ``links``, ``base`` (4, 4), ``tool`` (4, 4),
     ``base_name`` and ``extras`` (``chain``, ``merged_fixed_joints``,
-    ``dropped_joints``), ready for ``RobotModel(**...)``.
+    ``merged_branches``, ``dropped_joints``), ready for ``RobotModel(**...)``.
     ``link_frames`` maps a joint name to the link whose frame is its link frame
     (a link rigidly attached below the joint's child; default the child).
 
@@ -283,6 +302,7 @@ def chain_model(tree: Tree, tip=None, base=None, link_frames=None) -> dict:
     if not moving:
         raise ModelError(f"{where}: no moving joint between base link {start!r} and tip link {tip!r}")
     link_frames = dict(link_frames or {})
+    moving_path = {j.name for j in moving}
     joints, links, frame_links = [], [], []
     where_of = {}            # link name -> the chain link it was merged into
     acc = np.eye(4)          # from the current link frame to the current path link
@@ -302,22 +322,25 @@ def chain_model(tree: Tree, tip=None, base=None, link_frames=None) -> dict:
             raise ModelError(f"{where}: joint {j.name!r}: its link frame {frame_link!r} is not rigidly"
                              f" attached to its child link {j.child!r}")
         frame = group[frame_link]
+        carried = tree.attached(j.child, moving_path)   # the rigid group and the branches held at q = 0
         joints.append(_joint(j, origin, frame, where))
-        links.append(_link(tree, frame_link, group, frame))
+        links.append(_link(tree, frame_link, carried, frame))
         frame_links.append(frame_link)
-        for member in group:
+        for member in carried:
             where_of[member] = frame_link
         acc = spatial.inv_transform(frame)
-    merged, dropped = _merges(tree, start, path, frame_links, where_of)
+    merged, branches, dropped = _merges(tree, start, path, frame_links, where_of,
+                                        tree.attached(start, moving_path))
     extras = {"chain": [start] + [j.child for j in path], "merged_fixed_joints": merged,
-              "dropped_joints": dropped}
+              "merged_branches": branches, "dropped_joints": dropped}
     base_name = moving[0].parent
     return {"joints": joints, "links": links, "base": base_T, "tool": acc, "base_name": base_name,
             "extras": extras}
 
 
-def _merges(tree: Tree, start: str, path: list, frame_links: list, where_of: dict) -> tuple[list, list]:
-    """Where each fixed joint went ("name → ..."), and the joints left out of the model."""
+def _merges(tree: Tree, start: str, path: list, frame_links: list, where_of: dict,
+            base_group: dict) -> tuple[list, list, list]:
+    """Where each fixed joint went ("name → ..."), where each branch joint went, and the joints left out."""
     moving = [j for j in path if j.type != "fixed"]
     merged, seen, before_frame = [], 0, False
     for j in path:
@@ -333,14 +356,19 @@ def _merges(tree: Tree, start: str, path: list, frame_links: list, where_of: dic
             merged.append(f"{j.name} → tool transform + link {where_of[j.child]}")
         else:
             merged.append(f"{j.name} → origin of joint {moving[seen].name} + link {where_of[j.child]}")
-    on_path, base_group, dropped = {j.name for j in path}, tree.rigid(start), []
+    on_path, branches, dropped = {j.name for j in path}, [], []
     for j in tree.joints:
         if j.name in on_path:
             continue
-        if j.type == "fixed" and j.child in where_of:
-            merged.append(f"{j.name} → link {where_of[j.child]}")
-        elif j.type == "fixed" and j.child in base_group:
-            merged.append(f"{j.name} → base (no dynamics)")
+        if j.child in where_of:
+            into = f"link {where_of[j.child]}"
+        elif j.child in base_group:
+            into = "base (no dynamics)"
         else:
             dropped.append(j.name)
-    return merged, dropped
+            continue
+        if j.type == "fixed":
+            merged.append(f"{j.name} → {into}")
+        else:
+            branches.append(f"{j.name} ({j.type}, held at 0) → {into}")
+    return merged, branches, dropped
