@@ -47,9 +47,9 @@ def test_demo_writes_every_figure_it_lists(tmp_path):
 
 def test_demo_steps_option(capsys, tmp_path):
     """--steps runs a subset; a bad step list is refused with one line."""
-    code = main(["demo", "--out", str(tmp_path / "d"), "--steps", "4"])
+    code = main(["demo", "--out", str(tmp_path / "d"), "--steps", "5"])
     out, _ = capsys.readouterr()
-    assert code == 0 and "Step 4 of" in out and "Step 1 of" not in out
+    assert code == 0 and "Step 5 of" in out and "Step 1 of" not in out
     assert sorted(os.listdir(tmp_path / "d")) == ["01-planar-statics.png"]
     code = main(["demo", "--steps", "0,99"])
     _, err = capsys.readouterr()
@@ -60,6 +60,6 @@ def test_demo_refuses_an_unusable_folder(capsys, tmp_path):
     """--out naming an existing file is a clear error."""
     target = tmp_path / "taken"
     target.write_text("x")
-    code = main(["demo", "--out", str(target), "--steps", "4"])
+    code = main(["demo", "--out", str(target), "--steps", "5"])
     _, err = capsys.readouterr()
     assert code == 2 and "cannot create the folder" in err

@@ -1,7 +1,7 @@
 """Compile the dynamics kernels in a second process while the demo's first steps run.
 
 numba compiles in one thread. On a fresh install the demo's dynamics kernels
-(about half of all its compile time) are needed only from step 5 on, so
+(about half of all its compile time) are needed only from the accelerations step on, so
 ``kinedyn demo`` starts ``python -m kinedyn.cli._warm`` beside itself: on a
 second core it compiles them and writes numba's disk cache, and when the
 demo reaches those steps it loads them from there instead of compiling.

@@ -128,3 +128,57 @@ def fmt(v, digits: int = 6) -> str:
     if arr.ndim == 0:
         return f"{float(arr) + 0.0:.{digits}g}"
     return "[" + ", ".join(f"{x + 0.0:.{digits}g}" if abs(x) > 1e-15 else "0" for x in arr) + "]"
+
+
+# <peers: --lock and --payload, shared by the commands that take them>
+LockOpt = Annotated[Optional[str], typer.Option(
+    "--lock", help="Lock joints at values (a reduced model): NAME=VALUE or NUMBER=VALUE (the # of kinedyn info),"
+                   " comma-separated, e.g. 'panda_joint7=0.5,3=-1'. Values in rad/m (--deg: degrees).")]
+PayloadOpt = Annotated[Optional[str], typer.Option(
+    "--payload", help="A rigid payload held at the tool: MASS[,cx,cy,cz[,ixx,iyy,izz[,ixy,ixz,iyz]]] (kg; com in"
+                      " the tool frame, m; inertia about the com, kg m²). Default: none.")]
+
+
+def apply_lock(robot, text, deg: bool = False):
+    """``robot.lock(...)`` from ``--lock NAME=VALUE,...`` (joint names or the 1-based numbers of ``kinedyn info``)."""
+    if text is None:
+        return robot
+    joints, values = [], []
+    for part in [p for p in text.replace(" ", "").split(",") if p]:
+        key, sep, value = part.partition("=")
+        if not sep or not key:
+            raise ArgumentError(f"--lock: expected NAME=VALUE or NUMBER=VALUE pairs, got {part!r}")
+        if key.isdigit():
+            k = int(key)
+            if not 1 <= k <= robot.n:
+                raise ArgumentError(f"--lock: joint number {k} is not in 1..{robot.n}")
+            key = robot.joint_names[k - 1]
+        if key not in robot.joint_names:
+            raise ArgumentError(f"--lock: {robot.name} has no joint {key!r}; joints: {', '.join(robot.joint_names)}")
+        try:
+            x = float(value)
+        except ValueError:
+            raise ArgumentError(f"--lock: expected a number for {key}, got {value!r}") from None
+        if deg and robot.joints[robot.joint_names.index(key)].type == "R":
+            x = float(np.radians(x))
+        joints.append(key)
+        values.append(x)
+    if not joints:
+        raise ArgumentError("--lock: expected NAME=VALUE pairs, got nothing")
+    order = sorted(range(len(joints)), key=lambda i: robot.joint_names.index(joints[i]))
+    return robot.lock([joints[i] for i in order], [values[i] for i in order])
+
+
+def apply_payload(robot, text):
+    """``robot.with_payload(...)`` from ``--payload MASS[,cx,cy,cz[,ixx,iyy,izz[,ixy,ixz,iyz]]]``."""
+    if text is None:
+        return robot
+    v = parse_numbers(text, "--payload")
+    if len(v) not in (1, 4, 7, 10):
+        raise ArgumentError(f"--payload: expected MASS, MASS,cx,cy,cz, or those and 3 or 6 inertia values,"
+                            f" got {len(v)} numbers ({text!r})")
+    inertia = v[4:] if len(v) > 4 else None
+    try:
+        return robot.with_payload(v[0], v[1:4] if len(v) >= 4 else None, inertia)
+    except ArgumentError as err:
+        raise ArgumentError(f"--payload: {err}") from None

@@ -4,7 +4,7 @@ The tour follows Lecture 24 (velocity, singularities, statics, accelerations,
 dynamics, the pick-and-place check) and ends with the closed chains. Each
 step prints a few lines of explanation and the numbers, and writes its
 figures to ``--out DIR`` (default ``./kinedyn-demo``); every file written is
-listed at the end. The steps live in :mod:`._tour` and :mod:`._tour_dynamics`;
+listed at the end. The steps live in :mod:`._tour`, :mod:`._tour_redundancy` and :mod:`._tour_dynamics`;
 topic modules keep their own ``demo_section(out)`` (the closed-chains step
 prints :func:`kinedyn.cli.parallel.demo_section`).
 
@@ -22,7 +22,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..errors import ArgumentError, KinedynError
-from . import _tour, _tour_dynamics, _warm
+from . import _tour, _tour_dynamics, _tour_redundancy, _warm
 from .app import app
 from .common import console, say
 
@@ -31,6 +31,8 @@ STEPS = (
     ("The planar arm's singular pose and the velocity it cannot give", _tour.planar_singularity),
     ("The six-joint arm: wrist and arm singularities", _tour.spatial_singularities),
     ("The seven-joint arm: infinitely many joint rates, and self-motion", _tour.self_motion),
+    ("Redundancy resolved: the elbow swings a joint away from its limit, the tool stays still",
+     _tour_redundancy.redundancy),
     ("Statics by virtual work: tau = -J^T F", _tour.statics),
     ("Accelerations", _tour_dynamics.accelerations),
     ("Inverse and forward dynamics", _tour_dynamics.dynamics),
@@ -93,7 +95,8 @@ def demo(out: Annotated[str, typer.Option("--out", help="Folder for the figures 
     tour = Tour(con, folder)
     start = time.perf_counter()
     times = []
-    helper = _warm.start() if chosen[-1] >= 5 else None  # compiles the dynamics kernels on another core
+    first_dynamics = [f for _, f in STEPS].index(_tour_dynamics.accelerations) + 1
+    helper = _warm.start() if chosen[-1] >= first_dynamics else None  # compiles the dynamics kernels on another core
     try:
         for k in chosen:
             title, step = STEPS[k - 1]

@@ -11,8 +11,8 @@ import typer
 from ..dynamics.lagrange import AUTO_SIMPLIFY_JOINTS
 from ..errors import ArgumentError
 from .app import app
-from .common import (BaseOpt, DegOpt, JsonOpt, RobotArg, TipOpt, console, fmt, load_robot, matrix_table,
-                     parse_numbers, parse_q, print_json, say, to_radians)
+from .common import (BaseOpt, DegOpt, JsonOpt, LockOpt, PayloadOpt, RobotArg, TipOpt, apply_lock, apply_payload,
+                     console, fmt, load_robot, matrix_table, parse_numbers, parse_q, print_json, say, to_radians)
 
 RatesOpt = Annotated[Optional[str], typer.Option("--qd", help="Joint rates, comma-separated (rad/s, m/s). Default: 0.")]
 GravityOpt = Annotated[Optional[str], typer.Option(
@@ -65,11 +65,15 @@ def dynamics(robot: RobotArg, q: Annotated[Optional[str], typer.Option(
              terms: Annotated[bool, typer.Option("--terms", help="Also print M(q), C(q, qd), G(q) and friction.")]
              = False,
              gravity: GravityOpt = None, no_friction: NoFrictionOpt = False, wrench: WrenchOpt = None,
+             payload: PayloadOpt = None, lock: LockOpt = None,
              deg: DegOpt = False, tip: TipOpt = None, base: BaseOpt = None, json_out: JsonOpt = False):
-    """Inverse (--qdd) or forward (--tau) dynamics at --q, --qd: tau = M qdd + C qd + G + friction - J^T F."""
+    """Inverse (--qdd) or forward (--tau) dynamics at --q, --qd: tau = M qdd + C qd + G + friction - J^T F.
+
+    --payload adds a rigid body held at the tool; --lock fixes joints (the other joints' --q, --qd, --qdd follow).
+    """
     if qdd is not None and tau is not None:
         raise ArgumentError("--qdd and --tau: give one (inverse dynamics from --qdd, forward dynamics from --tau)")
-    r = load_robot(robot, tip, base)
+    r = apply_payload(apply_lock(load_robot(robot, tip, base), lock, deg), payload)
     qv = parse_q(r, q, deg)
     qdv = _rates(r, qd, deg, "--qd")
     g = _gravity(gravity)
@@ -90,7 +94,9 @@ def dynamics(robot: RobotArg, q: Annotated[Optional[str], typer.Option(
     parts = {"inertial M qdd": M @ qddv, "Coriolis/centrifugal C qd": C @ qdv, "gravity G": G, "friction": F,
              "external -J^T F": ext}
     if json_out:
-        data = {"robot": r.name, "problem": problem, "q": qv, "qd": qdv, "qdd": qddv, "tau": tauv, "parts": parts}
+        data = {"robot": r.name, "problem": problem, "q": qv, "qd": qdv, "qdd": qddv, "tau": tauv, "parts": parts,
+                "joints": list(r.joint_names), "payloads": list(r.extras.get("payloads", [])),
+                "locked_joints": list(r.extras.get("locked_joints", []))}
         if terms:
             data.update({"M": M, "C": C, "G": G, "friction": F})
         print_json(data)
@@ -100,6 +106,10 @@ def dynamics(robot: RobotArg, q: Annotated[Optional[str], typer.Option(
     out = console()
     what = "torques for the accelerations" if problem == "inverse" else "accelerations from the torques"
     out.print(f"[bold]{r.name}[/bold] {problem} dynamics ({what}) at q = {fmt(qv, 5)}, qd = {fmt(qdv, 5)}")
+    for note in r.extras.get("locked_joints", []):
+        out.print(f"locked: {note}")
+    for note in r.extras.get("payloads", []):
+        out.print(f"payload held at the tool: {note}")
     table = Table(box=None, pad_edge=False)
     for col in ["joint", "qdd", "tau", *parts]:
         table.add_column(col, justify="left" if col == "joint" else "right")

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .app import app
-from .common import BaseOpt, JsonOpt, RobotArg, TipOpt, console, fmt, load_robot, print_json
+from .common import (BaseOpt, DegOpt, JsonOpt, LockOpt, PayloadOpt, RobotArg, TipOpt, apply_lock, apply_payload,
+                     console, fmt, load_robot, print_json)
 
 
 @app.command()
@@ -37,13 +38,17 @@ def _limit(v: float) -> str:
 
 
 @app.command()
-def info(robot: RobotArg, tip: TipOpt = None, base: BaseOpt = None, json_out: JsonOpt = False):
-    """Show a robot: its joints and limits, masses, drives and named configurations."""
+def info(robot: RobotArg, tip: TipOpt = None, base: BaseOpt = None, lock: LockOpt = None,
+         payload: PayloadOpt = None, deg: DegOpt = False, json_out: JsonOpt = False):
+    """Show a robot: its joints and limits, masses, drives and named configurations.
+
+    For a URDF: the chain, the merged fixed joints and branches; --lock and --payload show the reduced or loaded model.
+    """
     from rich.table import Table
 
     from ..model.robot_file import to_mapping
 
-    r = load_robot(robot, tip, base)
+    r = apply_payload(apply_lock(load_robot(robot, tip, base), lock, deg), payload)
     if json_out:
         data = to_mapping(r)
         data["extras"] = dict(r.extras)

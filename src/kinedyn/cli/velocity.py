@@ -55,6 +55,10 @@ def velocity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False,
              = None,
              weights: Annotated[Optional[str], typer.Option("--weights", help="Positive joint weights w1,..,wn.")]
              = None,
+             secondary: Annotated[Optional[str], typer.Option(
+                 "--secondary", help="Redundancy resolution: add the self-motion that increases 'manipulability'"
+                                     " or the distance from the joint 'limits' (the twist is unchanged).")] = None,
+             gain: Annotated[float, typer.Option("--gain", help="Gain of the --secondary self-motion.")] = 1.0,
              qa: QaOpt = None,
              qa_dot: Annotated[Optional[str], typer.Option("--qa-dot", help="Actuated rates (mechanisms).")] = None,
              pose: PoseOpt = None,
@@ -90,7 +94,9 @@ def velocity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False,
         return
     tv = parse_numbers(twist, "--twist")
     w = None if weights is None else parse_numbers(weights, "--weights", r.n)
-    sol = solve_velocity(r, qv, tv, k, pt, idx, damping, w, frame)
+    if secondary is not None and secondary not in ("manipulability", "limits"):
+        raise ArgumentError(f"--secondary: expected manipulability or limits, got {secondary!r}")
+    sol = solve_velocity(r, qv, tv, k, pt, idx, damping, w, frame, secondary=secondary, secondary_gain=gain)
     rep = singularity(r, qv, k, idx, pt) if frame == "base" else None
     if json_out:
         print_json({"robot": r.name, "q": qv, "rows": labels, "solution": sol, "explanation": sol.explain()})
@@ -100,8 +106,10 @@ def velocity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False,
     if rep is not None and rep.singular and rep.on_boundary:
         out.print(f"The {rep.reach_point} is at its {rep.boundary} ({fmt(rep.reach, 4)} m), on the workspace"
                   " boundary: it cannot move along the radial direction at all.")
-    cols = ["joint", "qd"] + [f"self-motion {j + 1}" for j in range(sol.nullspace.shape[1])]
-    jrows = [[r.joint_names[j], _n(sol.qd[j])] + [_n(v) for v in sol.nullspace[j]] for j in range(r.n)]
+    cols = ["joint", "qd"] + (["of which secondary"] if sol.secondary else []) + [
+        f"self-motion {j + 1}" for j in range(sol.nullspace.shape[1])]
+    jrows = [[r.joint_names[j], _n(sol.qd[j])] + ([_n(sol.secondary_qd[j])] if sol.secondary else [])
+             + [_n(v) for v in sol.nullspace[j]] for j in range(r.n)]
     out.print(_table("joint rates", cols, jrows))
     achieved = sol.twist + sol.residual
     out.print(_table("twist", ["row", "asked", "achieved J qd", "residual"],

@@ -4,6 +4,6 @@ from .joint import Joint, Link
 from .model import RobotModel
 # <peers: model transforms>
 from .lock import lock
-from .payload import Payload, with_payload
+from .payload import Payload, as_payload, with_payload
 
 __all__ = ["Joint", "Link", "RobotModel", "lock", "with_payload", "Payload"]

@@ -51,6 +51,26 @@ class Payload:
     def to_dict(self) -> dict:
         return {"mass": self.mass, "com": self.com.tolist(), "inertia": self.inertia.tolist()}
 
+    def __repr__(self) -> str:
+        return f"Payload({self.describe()})"
+
+
+def as_payload(x, name: str = "payload") -> Payload:
+    """A :class:`Payload` from a Payload, a mass (kg, a point mass at the tool point), a mapping with
+    ``mass``, ``com``, ``inertia``, or a sequence ``(mass, com[, inertia])``."""
+    if isinstance(x, Payload):
+        return x
+    if isinstance(x, dict):
+        unknown = set(x) - {"mass", "com", "inertia"}
+        if unknown or "mass" not in x:
+            raise ArgumentError(f"{name}: expected a mapping with mass (and com, inertia), got keys {sorted(x)}")
+        return Payload(x["mass"], x.get("com"), x.get("inertia"))
+    if isinstance(x, (int, float, np.floating, np.integer)) and not isinstance(x, bool):
+        return Payload(x)
+    if isinstance(x, (tuple, list)) and 1 <= len(x) <= 3:
+        return Payload(*x)
+    raise ArgumentError(f"{name}: expected a Payload, a mass in kg, or (mass, com, inertia), got {x!r}")
+
 
 def check_payload(mass, com=None, inertia=None):
     """Validated ``(mass, com (3,), inertia (3, 3))``; ``inertia`` may be (3,) principal moments or (6,)

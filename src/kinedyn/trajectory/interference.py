@@ -22,7 +22,8 @@ every obstacle:
    approach speed ``-ḋ`` at first contact. It is *penetrating* if deeper than
    ``contact_tol``, else *touching* (e.g. grazing with zero normal velocity);
 4. joint position, velocity (``robot.qd_max``), acceleration (``qdd_max=``)
-   and torque limits (``robot.tau_max`` against ``robot.rnea(q, q̇, q̈)``) are
+   and torque limits (``robot.tau_max`` against ``robot.rnea(q, q̇, q̈)``, with
+   the ``payload`` held at the tool when one is given: a scenario's block) are
    checked at the samples.
 """
 
@@ -168,16 +169,24 @@ def _violations(kind, t, X, lo, hi, names, labels_of):
     return out
 
 
-def _torque(robot, Q, QD, QDD):
-    """``(tau or None, checked, note)``."""
+def _torque(robot, Q, QD, QDD, payload=None):
+    """``(tau or None, checked, note)``; ``payload`` (a :class:`~kinedyn.model.Payload`) is held at the tool."""
+    from ..dynamics import rnea
+    from ..model import with_payload
+
     tau_max = robot.tau_max
     if not robot.has_dynamics:
         return None, False, f"not checked ({robot.name} has no link masses: no dynamics)"
     if not np.isfinite(tau_max).any():
         return None, False, f"not checked ({robot.name} has no finite effort limits tau_max)"
-    tau = np.asarray(robot.rnea(Q, QD, QDD))
+    if payload is None:
+        tau = np.asarray(rnea(robot, Q, QD, QDD))
+        held = "no payload"
+    else:
+        tau = np.asarray(rnea(with_payload(robot, payload), Q, QD, QDD))
+        held = f"payload {payload.describe()}"
     free = [str(j + 1) for j in range(robot.n) if not np.isfinite(tau_max[j])]
-    note = "checked with robot.rnea (gravity and friction included, no payload)"
+    note = f"checked with robot.rnea (gravity and friction included, {held})"
     if free:
         note += f"; joints {', '.join(free)} have no effort limit"
     return tau, True, note
@@ -185,7 +194,8 @@ def _torque(robot, Q, QD, QDD):
 
 # -- the check ------------------------------------------------------------------------------
 def check_interference(robot, trajectory, scene, dt: float = 0.01, contact_tol: float = 1e-6,
-                       time_tol: float = 1e-9, qdd_max=None, torque: bool = True) -> InterferenceReport:
+                       time_tol: float = 1e-9, qdd_max=None, torque: bool = True,
+                       payload=None) -> InterferenceReport:
     """Check a motion for contacts with obstacles and for joint-limit violations.
 
     Parameters
@@ -206,6 +216,10 @@ def check_interference(robot, trajectory, scene, dt: float = 0.01, contact_tol: 
         Acceleration limits to check as well (the robot model has none).
     torque : bool
         Check torque limits with ``robot.rnea`` where the robot has dynamics and effort limits.
+    payload : Payload, float or (mass, com, inertia), optional
+        A rigid body held at the tool during the whole motion (tool frame, see
+        :func:`kinedyn.model.with_payload`): the torques are those of
+        ``robot.with_payload(...)``. A scenario passes its block's.
 
     Returns
     -------
@@ -229,6 +243,10 @@ def check_interference(robot, trajectory, scene, dt: float = 0.01, contact_tol: 
     for name, value in (("contact_tol", contact_tol), ("time_tol", time_tol)):
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
             raise ArgumentError(f"{name}: expected a positive number, got {value!r}")
+    if payload is not None:
+        from ..model import as_payload
+
+        payload = as_payload(payload)
     t = trajectory.sample_times(dt)
     Q, QD, QDD = trajectory.sample(t)
     labels = trajectory.labels
@@ -264,7 +282,7 @@ def check_interference(robot, trajectory, scene, dt: float = 0.01, contact_tol: 
         amax = _limit(qdd_max, robot.n, "qdd_max")
         violations += _violations("acceleration", t, QDD, -amax, amax, joint_names, labels_of)
     if torque:
-        tau, checked, note = _torque(robot, Q, QD, QDD)
+        tau, checked, note = _torque(robot, Q, QD, QDD, payload)
         if tau is not None:
             tmax = robot.tau_max
             violations += _violations("torque", t, tau, -tmax, tmax, joint_names, labels_of)

@@ -29,6 +29,9 @@ table: {height: 0.0}                    # the table top, z = 0 in the base frame
 boxes:                                  # a fixture on the table, between the two places
   - {name: fixture, xyz: [0.35, 0.0, 0.03], size: [0.12, 0.12, 0.06]}
 block:
+  mass: 0.4                             # kg: held at the tool, it counts in the torque limits
+  com: [0, 0, 0.03]                     # its centre of mass in the tool frame (m)
+  inertia: [3.9e-4, 3.9e-4, 6.7e-4]     # about the centre of mass, tool axes (kg m²): a 10 x 10 x 4 cm block
   pegs:                                 # peg tips in the tool frame (z points down, out of the gripper)
     - {name: peg1, xyz: [0.07, 0.0, 0.05]}
     - {name: peg2, xyz: [-0.035, 0.0606, 0.05]}

@@ -62,6 +62,7 @@ class Scenario:
     contact_tol: float
     source: str = ""
     data: dict = field(default_factory=dict, repr=False)   #: the mapping it was read from
+    payload: object = None      #: the block's Payload (mass, com, inertia in the tool frame), or None
 
     def with_motion(self, index: int, motion: str, method: str = "quintic", duration="keep") -> "Scenario":
         """A copy with segment ``index`` (0-based) changed to another motion (e.g. for a comparison).
@@ -87,7 +88,8 @@ class Scenario:
         if isinstance(data.get("segments"), list):
             data["segments"] = [row if k == index else r for k, r in enumerate(data["segments"])]
         return Scenario(self.name, self.description, self.robot, self.scene, self.position_names, self.poses,
-                        self.position_q, tuple(segs), self.q0, self.dt, self.contact_tol, self.source, data)
+                        self.position_q, tuple(segs), self.q0, self.dt, self.contact_tol, self.source, data,
+                        self.payload)
 
     def to_yaml(self, path):
         """Write the scenario's mapping back as YAML (whole or not at all)."""
@@ -173,6 +175,7 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
         obstacles.append(Box(rd.pose({k: b[k] for k in ("xyz", "rpy") if k in b}, at), size / 2,
                              str(b.get("name", f"box{i + 1}"))))
     points = _pegs(rd, data.get("block"))
+    payload = _block_payload(rd, data.get("block"))
     capsules = ()
     links = data.get("links")
     if links:
@@ -192,7 +195,7 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
     dt = rd.number(check.get("dt", 0.005), "check.dt", positive=True)
     tol = rd.number(check.get("contact_tol", 1e-6), "check.contact_tol", positive=True)
     return Scenario(str(data.get("name", Path(where).stem)), str(data.get("description", "")).strip(), robot,
-                    scene, names, poses, qs, segments, q0, dt, tol, where, dict(data))
+                    scene, names, poses, qs, segments, q0, dt, tol, where, dict(data), payload)
 
 
 def _robot(rd, spec, base_dir, kd):
@@ -240,7 +243,7 @@ def _table(rd, spec):
 def _pegs(rd, block):
     if block is None:
         return ()
-    rd.mapping(block, "block", {"pegs", "name"}, required=("pegs",))
+    rd.mapping(block, "block", {"pegs", "name", "mass", "com", "inertia"}, required=("pegs",))
     pegs = block["pegs"]
     if not isinstance(pegs, list) or not pegs:
         rd.fail("block.pegs", f"expected a non-empty list of points in the tool frame, got {pegs!r}")
@@ -250,6 +253,30 @@ def _pegs(rd, block):
         rd.mapping(p, at, {"name", "xyz"}, required=("xyz",))
         out.append(AttachedPoint(str(p.get("name", f"peg{i + 1}")), "tool", rd.vector(p["xyz"], 3, f"{at}.xyz")))
     return tuple(out)
+
+
+def _block_payload(rd, block):
+    """The block's mass, com and inertia (tool frame) as a Payload for the torque check, or None."""
+    if block is None or block.get("mass") is None:
+        for key in ("com", "inertia"):
+            if block is not None and key in block:
+                rd.fail(f"block.{key}", "needs block.mass (kg)")
+        return None
+    from ..errors import ArgumentError
+    from ..model import Payload
+
+    mass = rd.number(block["mass"], "block.mass")
+    com = rd.vector(block.get("com", [0, 0, 0]), 3, "block.com")
+    inertia = block.get("inertia")
+    if inertia is not None:
+        if not isinstance(inertia, list) or len(inertia) not in (3, 6):
+            rd.fail("block.inertia", "expected [ixx, iyy, izz] (principal moments) or [ixx, iyy, izz, ixy, ixz, iyz]"
+                    f" in kg m² about the block's centre of mass, tool-frame axes, got {inertia!r}")
+        inertia = rd.vector(inertia, len(inertia), "block.inertia")
+    try:
+        return Payload(mass, com, inertia)
+    except ArgumentError as err:
+        rd.fail("block", str(err))
 
 
 def _positions(rd, robot, spec):
@@ -426,5 +453,5 @@ def check_scenario(scenario: Scenario, dt: float | None = None) -> ScenarioResul
     except PathError as err:
         return ScenarioResult(scenario, None, (), None, err.failure)
     report = check_interference(scenario.robot, traj, scenario.scene, dt=scenario.dt if dt is None else dt,
-                                contact_tol=scenario.contact_tol)
+                                contact_tol=scenario.contact_tol, payload=scenario.payload)
     return ScenarioResult(scenario, traj, configs, report, None)
