@@ -39,12 +39,13 @@ def model_of(robot):
         axis = np.array(j.axis, float)
         jm = pin.JointModelRevoluteUnaligned(axis) if j.type == "R" else pin.JointModelPrismaticUnaligned(axis)
         jid = model.addJoint(parent, jm, se3(placement), j.name)
+        jframe = model.addJointFrame(jid, -1)          # buildReducedModel re-parents frames through these
         B = se3(np.asarray(j.frame))
         body = pin.Inertia(link.mass, np.array(link.com), np.array(link.inertia))
         model.appendBodyToJoint(jid, B.act(body), pin.SE3.Identity())
-        ids.append(model.addFrame(pin.Frame(f"link{i + 1}", jid, 0, B, pin.FrameType.OP_FRAME)))
-        parent, prev = jid, np.asarray(j.frame)
+        ids.append(model.addFrame(pin.Frame(f"link{i + 1}", jid, jframe, B, pin.FrameType.OP_FRAME)))
+        parent, prev, last = jid, np.asarray(j.frame), jframe
     tool = prev @ robot.tool
-    ids.append(model.addFrame(pin.Frame("tool", parent, 0, se3(tool), pin.FrameType.OP_FRAME)))
+    ids.append(model.addFrame(pin.Frame("tool", parent, last, se3(tool), pin.FrameType.OP_FRAME)))
     model.armature = np.array([j.gear ** 2 * j.motor_inertia for j in robot.joints])
     return model, model.createData(), ids

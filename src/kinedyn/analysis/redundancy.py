@@ -71,7 +71,7 @@ def joint_limit_measure(robot, q) -> np.ndarray:
     lo, hi, finite = _limited(robot)
     if not finite.any():
         raise ArgumentError(f"{robot.name} has no joint with finite limits: no distance from the limits")
-    mid, span = (lo + hi)[finite] / 2, (hi - lo)[finite]
+    mid, span = (lo[finite] + hi[finite]) / 2, hi[finite] - lo[finite]
     phi = -np.sum(((Q[:, finite] - mid) / span) ** 2, axis=1) / (2 * finite.sum())
     return phi if batched else float(phi[0])
 
@@ -82,7 +82,7 @@ def joint_limit_gradient(robot, Q: np.ndarray) -> np.ndarray:
     if not finite.any():
         raise ArgumentError(f"secondary: 'limits': {robot.name} has no joint with finite limits")
     out = np.zeros(Q.shape)
-    mid, span = (lo + hi)[finite] / 2, (hi - lo)[finite]
+    mid, span = (lo[finite] + hi[finite]) / 2, hi[finite] - lo[finite]
     out[:, finite] = -(Q[:, finite] - mid) / (finite.sum() * span ** 2)
     return out
 

@@ -60,7 +60,9 @@ def task_inertia(robot, q, rows=None, link=None, point=None, tol=None) -> np.nda
     task directions: the force ``Lambda a`` accelerates it by ``a`` when the
     velocity terms vanish. For a redundant arm it is the inertia of the motion
     of least kinetic energy; with fewer joints than rows choose ``rows`` the arm
-    can move in.
+    can move in. For a ``link`` before the tool, the joints after it do not move
+    it but stay free (their links' inertia couples in through ``M^-1``); lock them
+    first (:func:`kinedyn.model.lock`) for the inertia with them held.
 
     Parameters
     ----------
@@ -103,9 +105,10 @@ def task_inertia(robot, q, rows=None, link=None, point=None, tol=None) -> np.nda
     tol = check_tol(tol)
     task = task_jacobian(robot, q, link, point, "base", rows)
     M = inertia(robot, task.Q if task.batched else task.Q[0]).reshape(len(task.Q), robot.n, robot.n)
-    kc = task.kc
-    L = _cholesky(robot, M, task.batched)[:, :kc, :kc]   # leading block: joints after the link do not move it
-    A = np.swapaxes(np.linalg.solve(L, np.swapaxes(task.J, 1, 2)), 1, 2)   # J L^-T
+    L = _cholesky(robot, M, task.batched)
+    J = np.zeros(task.J.shape[:2] + (robot.n,))       # joints after the link do not move it, but they are free:
+    J[:, :, :task.kc] = task.J                        # their inertia couples in through M^-1
+    A = np.swapaxes(np.linalg.solve(L, np.swapaxes(J, 1, 2)), 1, 2)   # J L^-T
     U, s, _ = np.linalg.svd(A, full_matrices=True)
     m = task.J.shape[1]
     for i in range(len(A)):
