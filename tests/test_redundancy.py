@@ -21,7 +21,8 @@ def test_task_motion_unchanged_and_objective_improves(secondary, rng):
     """J qd is that of the plain solution to 1e-12; integrating the self-motion raises phi, the tool stays."""
     panda = kd.load("panda")
     q_ref = random_q(panda, rng, margin=0.3)
-    objectives = {"limits": lambda q: joint_limit_measure(panda, q), "manipulability": lambda q: manipulability_of(panda, q),
+    objectives = {"limits": lambda q: joint_limit_measure(panda, q),
+                  "manipulability": lambda q: manipulability_of(panda, q),
                   "posture": lambda q: -0.5 * np.sum((q - q_ref) ** 2)}
     sec = posture(q_ref) if secondary == "posture" else secondary
     phi = objectives[secondary]

@@ -16,8 +16,8 @@ derivative ``d^2 p / dq_i dq_j``, symmetric in ``i, j``.
 ``link`` and ``point`` and applies :func:`jacobian_derivatives` to the Jacobian
 of the whole batch. It is Pinocchio's kinematic Hessian
 (``getJointKinematicHessian`` with ``LOCAL_WORLD_ALIGNED``) of the link frame,
-re-indexed: Pinocchio's tensor ``Hp`` (6, k, k) has ``Hp[:, i, j] = H[j, :, i]``
-(rows ``[v; w]`` in both).
+re-indexed: Pinocchio's (C++) tensor ``Hp`` (6, k, k) has ``Hp[:, i, j] = H[j, :, i]``
+(rows ``[v; w]`` in both; its Python binding hands out the column-major buffer with C strides).
 """
 
 from __future__ import annotations

@@ -81,7 +81,8 @@ def redundancy(tour) -> None:
         fig = new_figure((12.0, 5.2))
         ax = new_axes(fig, False, 121)
         plot_arm(panda, Q[[-1, 0]], ax=ax, singular=False, title="panda: start (faded) and end; the tool stays")
-        ax.plot(*elbow.T, color="C1", lw=3, zorder=20, label=f"elbow path ({np.linalg.norm(elbow[-1] - elbow[0]) * 100:.0f} cm)")
+        swing = np.linalg.norm(elbow[-1] - elbow[0]) * 100
+        ax.plot(*elbow.T, color="C1", lw=3, zorder=20, label=f"elbow path ({swing:.0f} cm)")
         ax.scatter(*elbow[[0, -1]].T, color=["0.6", "C1"], s=50, zorder=21, depthshade=False)
         tip = panda.fk(q0)[:3, 3]
         ax.scatter(*tip, color="C3", marker="*", s=120, label="tool (fixed)")

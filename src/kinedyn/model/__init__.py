@@ -6,4 +6,4 @@ from .model import RobotModel
 from .lock import lock
 from .payload import Payload, as_payload, with_payload
 
-__all__ = ["Joint", "Link", "RobotModel", "lock", "with_payload", "Payload"]
+__all__ = ["Joint", "Link", "RobotModel", "lock", "with_payload", "Payload", "as_payload"]

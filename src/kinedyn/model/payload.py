@@ -101,7 +101,8 @@ def check_payload(mass, com=None, inertia=None):
             raise ArgumentError("inertia: expected a finite symmetric tensor")
         eig = np.linalg.eigvalsh(I)
         if eig.min() < -1e-12 * scale:
-            raise ArgumentError(f"inertia: expected a positive semi-definite tensor, eigenvalues {eig.round(9).tolist()}")
+            raise ArgumentError("inertia: expected a positive semi-definite tensor, eigenvalues"
+                                f" {eig.round(9).tolist()}")
         if eig.max() - 1e-12 * scale > eig.sum() - eig.max():
             raise ArgumentError(f"inertia: principal moments {eig.round(9).tolist()} break the triangle inequality"
                                 " (each must be at most the sum of the other two): not a rigid body")
