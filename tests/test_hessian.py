@@ -46,12 +46,15 @@ def test_hessian_matches_finite_differences_of_the_jacobian(robot, rng):
         np.testing.assert_allclose(H, fd, atol=2e-8)
 
 
-def test_hessian_contracted_with_the_rates_is_jacobian_dot(robot, rng):
-    """sum_i H[i] qd_i = robot.jacobian_dot(q, qd): a second, recursive algorithm."""
-    q, qd = random_q(robot, rng), rng.normal(size=robot.n)
-    H = robot.hessian(q, point=[0.01, 0.02, 0.03])
-    np.testing.assert_allclose(np.einsum("iab,i->ab", H, qd), robot.jacobian_dot(q, qd, point=[0.01, 0.02, 0.03]),
-                               atol=1e-11)
+def test_the_two_routes_agree_and_give_jacobian_dot(robot, rng):
+    """Batch (closed form from J's columns) = one by one (slices of the recursive Jdot kernel); sum H_i qd_i = Jdot."""
+    Q, qd, pt = random_q(robot, rng, size=2), rng.normal(size=robot.n), [0.01, 0.02, 0.03]
+    Hb = robot.hessian(Q, point=pt)
+    for q, H in zip(Q, Hb):
+        np.testing.assert_allclose(robot.hessian(q, point=pt), H, atol=1e-13)
+        np.testing.assert_allclose(kd.analysis.jacobian_derivatives(robot.jacobian(q, point=pt)), H, atol=1e-13)
+        np.testing.assert_allclose(np.einsum("iab,i->ab", H, qd), robot.jacobian_dot(q, qd, point=pt), atol=1e-11)
+    assert robot.hessian(Q[0], link=0).shape == (0, 6, 0)
 
 
 @pytest.mark.parametrize("name", ["panda", "puma560", "stanford", "scara"])

@@ -12,9 +12,13 @@ one), a joint ``j`` moves everything beyond it rigidly, so
 because ``w`` is zero for a prismatic joint). ``dv_i/dq_j`` is the second
 derivative ``d^2 p / dq_i dq_j``, symmetric in ``i, j``.
 
-:func:`hessian` is the public face (``robot.hessian(q)``): it validates ``q``,
-``link`` and ``point`` and applies :func:`jacobian_derivatives` to the Jacobian
-of the whole batch. It is Pinocchio's kinematic Hessian
+:func:`hessian` is the public face (``robot.hessian(q)``). For a batch it applies
+:func:`jacobian_derivatives` to the Jacobians of the whole batch (a few vector
+operations over all configurations at once); for one configuration it takes
+the ``k`` slices from the recursive ``Jdot`` kernel instead, ``H[i] =
+jacobian_dot(q, e_i)`` (``Jdot = sum_i H[i] qd_i`` is linear in ``qd``), which
+is several times faster than numpy on one small array. The two routes are
+independent and the tests hold them equal. It is Pinocchio's kinematic Hessian
 (``getJointKinematicHessian`` with ``LOCAL_WORLD_ALIGNED``) of the link frame,
 re-indexed: Pinocchio's (C++) tensor ``Hp`` (6, k, k) has ``Hp[:, i, j] = H[j, :, i]``
 (rows ``[v; w]`` in both; its Python binding hands out the column-major buffer with C strides).
@@ -25,7 +29,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._validate import as_array, as_q
-from ..kinematics import jacobian
+from ..kinematics import jacobian, jacobian_dot
 
 
 def cross(a, b) -> np.ndarray:
@@ -115,5 +119,19 @@ def hessian(robot, q, link=None, point=None) -> np.ndarray:
     """
     Q, batched = as_q(robot, q)
     pt = None if point is None else as_array(point, "point", (3,))
-    J = jacobian(robot, Q if batched else Q[0], link, pt)
-    return jacobian_derivatives(J)
+    return hessian_of(robot, Q, batched, link, pt)
+
+
+def hessian_of(robot, Q: np.ndarray, batched: bool, link, point) -> np.ndarray:
+    """:func:`hessian` of validated ``Q`` (N, n): (k, 6, k) for one configuration, (N, k, 6, k) for a batch."""
+    if batched:
+        return jacobian_derivatives(jacobian(robot, Q, link, point))
+    q = Q[0]
+    k = min(robot.link_index(link), robot.n)    # joints after the link do not move it
+    H = np.empty((k, 6, k))
+    e = np.zeros(robot.n)
+    for i in range(k):
+        e[i] = 1.0
+        H[i] = jacobian_dot(robot, q, e, link, point)
+        e[i] = 0.0
+    return H

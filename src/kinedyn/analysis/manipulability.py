@@ -37,8 +37,7 @@ import numpy as np
 
 from .._validate import as_array
 from ..errors import SingularityWarning
-from ..kinematics import jacobian
-from .hessian import jacobian_derivatives
+from .hessian import hessian_of, jacobian_derivatives
 from .rank import check_tol
 from .rows import parse_rows
 from .task import task_jacobian
@@ -107,12 +106,13 @@ def manipulability_gradient(robot, q, rows=None, link=None, point=None, tol=None
     array([0.        , 0.54030231])
     """
     tol = check_tol(tol)
-    task = task_jacobian(robot, q, link, point, "base", rows)
-    J6 = jacobian(robot, task.Q, task.link, task.point).reshape(len(task.Q), 6, task.kc)
-    H = jacobian_derivatives(J6)
-    if task.rows != (0, 1, 2, 3, 4, 5):
-        H = H[:, :, list(task.rows), :]
-    w, grad, singular = manipulability_and_gradient(task.J, H, tol)
+    rows = list(parse_rows(rows))
+    task = task_jacobian(robot, q, link, point, "base", None)   # all six rows: the Hessian needs them
+    J6 = task.J
+    H = jacobian_derivatives(J6) if task.batched else hessian_of(robot, task.Q, False, task.link, task.point)[None]
+    if rows != [0, 1, 2, 3, 4, 5]:
+        J6, H = J6[:, rows, :], H[:, :, rows, :]
+    w, grad, singular = manipulability_and_gradient(J6, H, tol)
     if singular.any():
         where = np.flatnonzero(singular)
         at = "here" if not task.batched else (f"at configurations {where[:5].tolist()}"

@@ -119,7 +119,7 @@ def secondary_gradient(robot, Q: np.ndarray, secondary, rows, link, point) -> np
 
         with warnings.catch_warnings():  # at w = 0 the one-sided slope is what leaves the singularity
             warnings.simplefilter("ignore", SingularityWarning)
-            return manipulability_gradient(robot, Q, rows, link, point).reshape(Q.shape)
+            return manipulability_gradient(robot, Q if len(Q) > 1 else Q[0], rows, link, point).reshape(Q.shape)
     if name == "limits":
         return joint_limit_gradient(robot, Q)
     out = np.empty(Q.shape)

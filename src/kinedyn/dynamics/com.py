@@ -8,7 +8,10 @@ frame, at ``p_k(q) = T_k(q) c_k`` in the base frame::
 
 where ``J_v(p_k)`` is the linear part (the top three rows) of the base-frame
 Jacobian of the point ``c_k`` fixed on link ``k`` (padded with zeros for the
-joints after ``k``). So ``J_com qd`` is the velocity of the centre of mass,
+joints after ``k``). It is computed from one Jacobian and the link frames:
+column ``i`` of ``J_v(p)`` is ``v_i + w_i x (p - o)`` for the Jacobian
+``[v_i; w_i]`` of the last frame's origin ``o``, so with ``S_i = sum_{k >= i} m_k``
+the column of ``J_com`` is ``(S_i v_i + w_i x (sum_{k >= i} m_k p_k - S_i o)) / M``. So ``J_com qd`` is the velocity of the centre of mass,
 ``M J_com qd`` the linear momentum, and ``-M J_com^T g`` the gravity torques
 ``G(q)`` (``g`` the gravity vector; rotor inertia has no weight). Pinocchio's
 ``centerOfMass`` and ``jacobianCenterOfMass`` compute the same for a fixed
@@ -99,10 +102,17 @@ def com_jacobian(robot, q) -> np.ndarray:
     m, total = _masses(robot)
     Q, batched = as_q(robot, q)
     arg = Q if batched else Q[0]
-    out = np.zeros((len(Q), 3, robot.n))
-    for k, link in enumerate(robot.links, start=1):
-        if link.mass == 0.0:
-            continue
-        Jk = jacobian(robot, arg, k, np.asarray(link.com)).reshape(len(Q), 6, k)
-        out[:, :, :k] += (link.mass / total) * Jk[:, :3, :]
+    N, n = len(Q), robot.n
+    # One Jacobian of frame n's origin o: column i is [v_i; w_i] with v_i = w_i x (o - a_i) (revolute, a_i on
+    # the axis) or the axis (prismatic, w_i = 0), so a point p moved by joint i has w_i x (p - a_i) = v_i + w_i x (p - o).
+    J = jacobian(robot, arg, n).reshape(N, 6, n)
+    T = fk_all(robot, arg).reshape(N, n + 1, 4, 4)
+    c = np.array([link.com for link in robot.links])                             # (n, 3), link frames
+    p = (T[:, 1:, :3, :3] @ c[:, :, None])[..., 0] + T[:, 1:, :3, 3]              # (N, n, 3) com of each link
+    o = T[:, n, :3, 3]
+    S = np.cumsum(m[::-1])[::-1]                                                 # mass moved by joint i
+    mp = np.cumsum((m[:, None] * p)[:, ::-1], axis=1)[:, ::-1]                   # sum over k >= i of m_k p_k
+    v, w = np.swapaxes(J[:, :3], 1, 2), np.swapaxes(J[:, 3:], 1, 2)             # (N, n, 3)
+    cols = S[None, :, None] * v + np.cross(w, mp - S[None, :, None] * o[:, None, :])
+    out = np.swapaxes(cols, 1, 2) / total
     return out if batched else out[0]
