@@ -143,3 +143,18 @@ def test_hessian_and_gradient_bad_input():
         puma.manipulability_gradient(np.zeros(6), rows="q")
     with pytest.raises(ArgumentError, match="tol"):
         puma.manipulability_gradient(np.zeros(6), tol=2.0)
+
+
+def test_cli_singularity_prints_the_gradient(capsys):
+    """kinedyn singularity shows dw/dq where w > 0 (and not at the stretched arm, where it does not exist)."""
+    import json
+
+    from kinedyn.cli import main
+
+    code = main(["singularity", "panda", "--q", "ready", "--json"])
+    out, _ = capsys.readouterr()
+    np.testing.assert_allclose(json.loads(out)["manipulability_gradient"],
+                               kd.load("panda").manipulability_gradient("ready"), atol=1e-12)
+    code2 = main(["singularity", "planar2r", "--q", "stretched", "--rows", "xy"])
+    out, err = capsys.readouterr()
+    assert code == code2 == 0 and "manipulability gradient" not in out and "Warning" not in err

@@ -73,7 +73,8 @@ def test_lock_by_name_by_values_and_what_it_keeps():
     a = panda.lock(["panda_joint7", "panda_joint1"], q)
     b = panda.lock([0, 6], [q[0], q[6]])
     c = panda.lock([6, 0], "ready")
-    assert a == b == c and a.n == 5 and a.convention == "general"
+    d = panda.lock([6, 0], [q[6], q[0]])                 # values in the order the joints are given
+    assert a == b == c == d and a.n == 5 and a.convention == "general"
     np.testing.assert_array_equal(a.configs["ready"], q[1:6])
     notes = a.extras["locked_joints"]
     assert notes[0].startswith("panda_joint1 = 0 rad: link1 merged into the base (no dynamics)")

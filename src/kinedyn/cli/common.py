@@ -165,8 +165,7 @@ def apply_lock(robot, text, deg: bool = False):
         values.append(x)
     if not joints:
         raise ArgumentError("--lock: expected NAME=VALUE pairs, got nothing")
-    order = sorted(range(len(joints)), key=lambda i: robot.joint_names.index(joints[i]))
-    return robot.lock([joints[i] for i in order], [values[i] for i in order])
+    return robot.lock(joints, values)
 
 
 def apply_payload(robot, text):

@@ -151,8 +151,14 @@ def singularity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False, rows: Rows
         if q is not None:
             starts = np.vstack([qv, starts])
         search = find_singularities(r, starts, k, rows=rows, point=pt)
+    gradient = None
+    if rep.rank == len(rep.singular_values):     # at w = 0 there is no gradient (see manipulability_gradient)
+        from ..analysis import manipulability_gradient
+
+        gradient = manipulability_gradient(r, qv, rows, k, pt)
     if json_out:
-        print_json({"robot": r.name, "report": rep, "explanation": rep.explain(), "search": search})
+        print_json({"robot": r.name, "report": rep, "explanation": rep.explain(), "search": search,
+                    "manipulability_gradient": gradient})
         return
     out = console()
     _header(out, r, qv, k, rep.rows, "singularity report")
@@ -160,6 +166,8 @@ def singularity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False, rows: Rows
     out.print(f"singular values {fmt(rep.singular_values, 4)}; manipulability {fmt(rep.manipulability, 4)};"
               f" inverse condition {fmt(rep.inverse_condition, 4)}; rank-decision margin"
               f" {fmt(rep.margin, 3) if rep.margin is not None else 'n/a'}")
+    if gradient is not None:
+        out.print(f"manipulability gradient dw/dq = {fmt(gradient, 4)} (the joint motion that raises w fastest)")
     if rep.spherical_wrist and rep.arm_singular is not None:
         n3 = r.n - 3
         out.print(_table("concurrent wrist: the lecture's split", ["part", "singular values", "state"], [

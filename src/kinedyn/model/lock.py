@@ -46,7 +46,7 @@ def _motion(joint, value: float) -> np.ndarray:
 
 
 def _indices(robot, joints) -> list:
-    """Sorted 0-based indices of the joints to lock (indices into ``q``, or joint names)."""
+    """0-based indices of the joints to lock (indices into ``q``, or joint names), in the order given."""
     items = [joints] if isinstance(joints, (str, numbers.Integral)) else joints
     try:
         items = list(items)
@@ -71,11 +71,11 @@ def _indices(robot, joints) -> list:
         raise ArgumentError("joints: expected at least one joint to lock")
     if len(out) == robot.n:
         raise ArgumentError(f"joints: locking all {robot.n} joints leaves no chain; keep at least one free")
-    return sorted(out)
+    return out
 
 
 def _values(robot, idx: list, q) -> dict:
-    """``{index: value}`` from a full configuration (n,), the locked values (len(idx),) or a configuration name."""
+    """``{index: value}`` from a full configuration (n,), the locked values in the order of ``idx``, or a name."""
     if isinstance(q, str):
         q = robot.config(q)
     v = as_float_array(q, "q").reshape(-1) if np.ndim(q) <= 1 else as_float_array(q, "q")
@@ -106,8 +106,8 @@ def lock(robot, joints, q):
         Joints to lock: indices into ``q`` (0-based, ``q[i]`` is joint ``i``) or joint names.
     q : array_like (n,) or (len(joints),), or str
         A whole configuration (the locked joints' values are taken from it),
-        just the locked joints' values in the order of ``joints`` sorted by
-        index, or the name of a configuration.
+        just the locked joints' values in the order of ``joints``, or the name
+        of a configuration.
 
     Returns
     -------
