@@ -83,8 +83,9 @@ def hessian(robot, q, link=None, point=None) -> np.ndarray:
     ``H[i, :, j] = d J[:, j] / dq_i``. The linear rows are the second
     derivatives of the point's position, ``H[i, :3, j] = d^2 p / dq_i dq_j``
     (symmetric in ``i, j``); the time derivative of the Jacobian is
-    ``Jdot = sum_i H[i] qd_i``. Closed form from the Jacobian's own columns (see
-    the module docstring), so it costs one Jacobian and a few vector products.
+    ``Jdot = sum_i H[i] qd_i``. A batch: the closed form from the Jacobians' own
+    columns; one configuration: ``k`` slices of the recursive ``Jdot`` kernel (see
+    the module docstring).
 
     Parameters
     ----------
