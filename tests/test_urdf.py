@@ -242,15 +242,17 @@ XACRO = """<?xml version="1.0"?>
 
 
 def test_xacro_files_are_expanded(tmp_path, rng):
-    """A .xacro file with a property and a macro loads like the URDF it expands to."""
-    robot = kd.load(write(tmp_path, XACRO, "two.urdf.xacro"))
+    """With the opt-in, a .xacro file with a property and a macro loads like the URDF it expands to."""
+    with pytest.raises(ModelError, match="allow_xacro=True"):
+        kd.load(write(tmp_path, XACRO, "two.urdf.xacro"))
+    robot = kd.load(tmp_path / "two.urdf.xacro", allow_xacro=True)
     spec = [joint(f"j{i}", "revolute", p, f"l{i}", xyz=(0, 0, 0.35), rpy=(np.pi / 2, 0, 0))
             for i, p in ((1, "base"), (2, "l1"))]
     q = rng.uniform(-1, 1, size=2)
     assert robot.joint_names == ("j1", "j2")
     assert np.abs(robot.fk(q) - fk_ref(spec, {"j1": q[0], "j2": q[1]}, "l2", "base")).max() < 1e-12
     with pytest.raises(ModelError, match="xacro could not expand the file"):
-        kd.load(write(tmp_path, XACRO.replace("${len}", "${length}"), "broken.xacro"))
+        kd.load(write(tmp_path, XACRO.replace("${len}", "${length}"), "broken.xacro"), allow_xacro=True)
 
 
 def test_xacro_without_the_xacro_package_says_how_to_install_it(tmp_path, monkeypatch):
@@ -258,7 +260,7 @@ def test_xacro_without_the_xacro_package_says_how_to_install_it(tmp_path, monkey
     path = write(tmp_path, XACRO, "two.xacro")
     monkeypatch.setitem(sys.modules, "xacro", None)
     with pytest.raises(ModelError, match="pip install xacro") as err:
-        kd.load(path)
+        kd.load(path, allow_xacro=True)
     assert str(path) in str(err.value)
 
 

@@ -27,7 +27,7 @@ def models() -> list[str]:
     return _library.models()
 
 
-def load(name, *, tip=None, base=None) -> Robot:
+def load(name, *, tip=None, base=None, allow_xacro=False) -> Robot:
     """A :class:`Robot` from a built-in name, a ``.yaml`` robot file or a ``.urdf`` file.
 
     Parameters
@@ -36,6 +36,11 @@ def load(name, *, tip=None, base=None) -> Robot:
         A name from :func:`models`, or a file path.
     tip, base : str, optional
         For URDF files: the links that end and start the chain.
+    allow_xacro : bool
+        Expand a ``.xacro`` file. **This runs the file's code** (xacro evaluates
+        ``${...}`` as Python); it is done in a child process with a time and
+        memory limit, no ``$(env)`` and includes only below the file's folder
+        (:mod:`kinedyn.model.xacro_sandbox`). Default: a ``.xacro`` file is refused.
 
     Raises
     ------
@@ -46,7 +51,7 @@ def load(name, *, tip=None, base=None) -> Robot:
     >>> kd.load("puma560").n
     6
     """
-    return _library.load(name, Robot, tip=tip, base=base)
+    return _library.load(name, Robot, tip=tip, base=base, allow_xacro=allow_xacro)
 
 
 # <dynamics exports>

@@ -7,7 +7,7 @@ import functools
 from pathlib import Path
 
 from ..errors import ModelError, ModelNotFoundError
-from . import robot_file
+from . import reader, robot_file
 from .model import RobotModel
 
 DATA = Path(__file__).with_name("data")
@@ -28,18 +28,20 @@ def _builtin(name: str, cls) -> RobotModel:
     return robot_file.read(DATA / f"{name}.yaml", cls)
 
 
-def load(name, cls=RobotModel, *, tip=None, base=None) -> RobotModel:
+def load(name, cls=RobotModel, *, tip=None, base=None, allow_xacro=False) -> RobotModel:
     """A robot from a built-in name, a ``.yaml`` robot file or a ``.urdf`` (``.xacro``) file.
 
     ``tip`` and ``base`` pick the chain of a URDF (see :mod:`kinedyn.model.urdf`).
+    ``allow_xacro=True`` expands a ``.xacro`` file, which runs its code (see
+    :mod:`kinedyn.model.xacro_sandbox`); without it a ``.xacro`` file is refused.
     Built-in robots are read once and shared: models are immutable.
     """
     if isinstance(name, RobotModel):
         return name
     if not isinstance(name, (str, Path)):
         raise ModelNotFoundError(f"robot: expected a built-in name or a file path, got {type(name).__name__}")
+    path = reader.check_path(name, "robot")
     text = str(name)
-    path = Path(text)
     kind = FILE_SUFFIXES.get(path.suffix.lower())
     if kind is None and text in models():
         if tip is not None or base is not None:
@@ -61,4 +63,4 @@ def load(name, cls=RobotModel, *, tip=None, base=None) -> RobotModel:
         return robot_file.read(path, cls)
     from . import urdf
 
-    return urdf.read(path, cls, tip=tip, base=base)
+    return urdf.read(path, cls, tip=tip, base=base, allow_xacro=allow_xacro)

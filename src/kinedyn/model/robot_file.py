@@ -12,6 +12,7 @@ import numpy as np
 
 from .._io import write_text_atomic
 from ..errors import ModelError
+from . import reader
 from .model import RobotModel
 from .spec import joint_from_spec, joint_to_spec, number, transform, transform_to_spec, vector
 
@@ -61,20 +62,8 @@ def from_mapping(data, where: str, cls=RobotModel) -> RobotModel:
 
 def read(path, cls=RobotModel) -> RobotModel:
     """Read a robot file (``.yaml`` / ``.yml``)."""
-    import yaml
-
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise ModelError(f"{path}: cannot read robot file: {err.strerror or err}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ModelError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
-    return from_mapping(data, str(path), cls)
+    path = reader.check_path(path, "robot file")
+    return from_mapping(reader.load_yaml(path, "robot file"), str(path), cls)
 
 
 def to_mapping(model: RobotModel) -> dict:

@@ -5,7 +5,7 @@ never loaded, so missing mesh files and ``package://`` paths do not matter),
 checks the file, and keeps the chain from the root (or ``base=``) to
 ``tip=``; see :mod:`kinedyn.model.urdf_tree` for how fixed joints, branches
 and inertias are treated. ``.xacro`` files are expanded first with the
-``xacro`` package. Conventions:
+``xacro`` package, only with ``allow_xacro=True`` (it runs the file's code). Conventions:
 
 * frame 0 is the link the first moving joint is mounted on (its name is
   ``robot.base_name``); the start link is the world, and fixed joints between
@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ModelError
+from . import reader, xacro_sandbox
 from .model import RobotModel
 from .urdf_tree import JOINT_TYPES, Tree, UrdfJoint, UrdfLink, chain_model
 from .urdf_write import EXTENSION_VERSION, INERTIA_KEYS, to_string, write
@@ -47,7 +48,7 @@ from .urdf_write import EXTENSION_VERSION, INERTIA_KEYS, to_string, write
 __all__ = ["read", "read_string", "write", "to_string"]
 
 
-def read(path, cls=RobotModel, *, tip=None, base=None) -> RobotModel:
+def read(path, cls=RobotModel, *, tip=None, base=None, allow_xacro=False) -> RobotModel:
     """The serial chain ``base`` → ``tip`` of a ``.urdf`` (or ``.xacro``) file.
 
     Parameters
@@ -60,6 +61,9 @@ def read(path, cls=RobotModel, *, tip=None, base=None) -> RobotModel:
         through a moving joint; with several, a :class:`ModelError` lists them.
     base : str, optional
         The link that starts the chain (the world). Default: the root link.
+    allow_xacro : bool
+        Expand a ``.xacro`` file first; this **runs the file's code**, so it is
+        off by default (see :mod:`kinedyn.model.xacro_sandbox`).
 
     Raises
     ------
@@ -73,14 +77,13 @@ def read(path, cls=RobotModel, *, tip=None, base=None) -> RobotModel:
     >>> ur5.n, ur5.extras["chain"][0], ur5.extras["chain"][-1]
     (6, 'base', 'tool')
     """
-    path = Path(path)
+    path = reader.check_path(path, "URDF file")
     if path.suffix.lower() == ".xacro":
-        data = _expand_xacro(path)
+        if not allow_xacro:
+            raise xacro_sandbox.refusal(path)
+        data = xacro_sandbox.expand(path)
     else:
-        try:
-            data = path.read_bytes()
-        except OSError as err:
-            raise ModelError(f"{path}: cannot read URDF file: {err.strerror or err}") from None
+        data = reader.read_bytes(path, "URDF file")
     return _build(data, cls, tip, base, str(path), {"source_file": str(path)})
 
 
@@ -117,19 +120,6 @@ def _build(data: bytes, cls, tip, base, where: str, extras: dict) -> RobotModel:
                    extras={**extras, **parts["extras"]}, **kwargs)
     except ModelError as err:
         raise ModelError(f"{where}: {err}") from None
-
-
-def _expand_xacro(path: Path) -> bytes:
-    try:
-        import xacro
-    except ImportError:
-        raise ModelError(f"{path}: reading .xacro files needs the xacro package: install it with"
-                         f" `pip install xacro` (or expand the file yourself: `xacro {path.name} > robot.urdf`)"
-                         ) from None
-    try:
-        return xacro.process_file(str(path)).toxml(encoding="utf-8")
-    except Exception as err:  # xacro raises its own exceptions and plain ones alike
-        raise ModelError(f"{path}: xacro could not expand the file: {' '.join(str(err).split())}") from None
 
 
 def _numbers(text, count: int, where: str, finite: bool = True) -> np.ndarray:

@@ -17,7 +17,7 @@ import numpy as np
 from .._io import write_text_atomic
 from ..errors import KinedynError, ModelError
 from ..model import library as _robots
-from ..model import robot_file
+from ..model import reader, robot_file, xacro_sandbox
 from ..model.spec import transform, transform_to_spec, vector
 from .mechanism import CONTACTS, PLATFORMS, Leg, Mechanism
 
@@ -52,6 +52,8 @@ def _chain(value, where: str, shared: dict, directory: Path | None, default_name
     path = Path(value)
     if directory is not None and not path.is_absolute():
         path = directory / path
+    if path.suffix.lower() == ".xacro":
+        raise xacro_sandbox.refusal_inside(value, where)
     if path.suffix.lower() in _robots.FILE_SUFFIXES:
         if not path.exists():
             raise ModelError(f"{where}: robot file {str(path)!r} does not exist")
@@ -184,23 +186,15 @@ def from_mapping(data, where: str = "mechanism", directory=None) -> Mechanism:
 
 
 def _load_yaml(path: Path):
-    import yaml
-
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise ModelError(f"{path}: cannot read mechanism file: {err.strerror or err}") from None
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ModelError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
+    return reader.load_yaml(path, "mechanism file")
 
 
 def is_mechanism_file(path) -> bool:
     """Whether ``path`` is a readable YAML file whose top level says ``kind: parallel``."""
-    path = Path(path)
+    try:
+        path = reader.check_path(path, "mechanism file")
+    except ModelError:
+        return False
     if path.suffix.lower() not in (".yaml", ".yml") or not path.is_file():
         return False
     try:
@@ -212,7 +206,7 @@ def is_mechanism_file(path) -> bool:
 
 def read(path) -> Mechanism:
     """Read a mechanism file (``.yaml`` / ``.yml``)."""
-    path = Path(path)
+    path = reader.check_path(path, "mechanism file")
     return from_mapping(_load_yaml(path), str(path), path.parent)
 
 

@@ -198,6 +198,10 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
 def _robot(rd, spec, base_dir, kd):
     if not isinstance(spec, str) or not spec:
         rd.fail("robot", f"expected a built-in robot name or a robot file path, got {spec!r}")
+    if Path(spec).suffix.lower() == ".xacro":
+        from ..model import xacro_sandbox
+
+        raise ScenarioError(str(xacro_sandbox.refusal_inside(spec, f"{rd.where}: robot")))
     target = spec
     if base_dir is not None and spec not in kd.models() and not Path(spec).is_absolute():
         target = str(Path(base_dir) / spec)
@@ -301,20 +305,10 @@ def _segments(rd, spec, names):
 
 def read_scenario(path) -> Scenario:
     """Read a scenario file (YAML); a robot file named in it is found relative to the scenario."""
-    import yaml
+    from ..model import reader
 
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as err:
-        raise ScenarioError(f"{path}: cannot read scenario file: {err.strerror or err}") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise ScenarioError(f"{path}: not valid YAML{at}: {getattr(err, 'problem', err)}") from None
-    return parse_scenario(data, str(path), path.parent)
+    path = reader.check_path(path, "scenario file", ScenarioError)
+    return parse_scenario(reader.load_yaml(path, "scenario file", ScenarioError), str(path), path.parent)
 
 
 def write_scenario(data: dict, path):
