@@ -98,7 +98,7 @@ def test_robot_file_reads_angles_and_names(tmp_path):
     ("kinedyn: 1\njoints: [{name: j, alpha: pi/zero}]\n", "joint 1 (j): alpha"),
     ("kinedyn: 1\njoints: [{name: j, alpha: pi/0}]\n", "joint 1 (j): alpha: expected a number, got 'pi/0'"),
     ("kinedyn: 1\njoints: [{name: j}]\ntool: [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, .nan], [0, 0, 0, 1]]\n",
-     "tool: expected finite values"),
+     "tool[2][3]: expected a finite number"),
     ("kinedyn: 1\njoints: [{name: j, colour: red}]\n", "joint 1 (j): unknown fields ['colour']"),
     ("kinedyn: 1\njoints: [{name: j, link: {mass: -1}}]\n", "joint 1 (j): link.mass"),
     ("kinedyn: 1\njoints: [{name: j, link: {mass: 1, inertia: {xx: 1, yy: 1, zz: -1}}}]\n",

@@ -11,6 +11,12 @@ the moved joint frame::
 Standard DH puts the constant part ``Tz(d) Tx(a) Rx(alpha)`` into ``frame``;
 modified (Craig) DH and URDF put everything into ``origin`` and keep
 ``frame`` the identity.
+
+Parameters are bounded on construction (:data:`BOUNDS`), so that a robot
+file cannot make the kernels overflow with finite but absurd numbers
+(``a: 1e308``, ``mass: 1e300``): lengths within 1e6 m, masses within 1e9 kg,
+inertias within 1e12 kg m², and so on. Joint limits may be infinite
+(unlimited), but ``qlim: [.inf, .inf]`` (a lower limit of +inf) is refused.
 """
 
 from __future__ import annotations
@@ -22,14 +28,43 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["Joint", "Link"]
+__all__ = ["Joint", "Link", "BOUNDS"]
+
+#: Largest magnitude of each kind of parameter (SI units); see docs/robot-file.md "Bounds".
+BOUNDS = {
+    "length": 1e6,          # m: translations of origin, frame, base, tool; centres of mass; prismatic offsets
+    "position": 1e6,        # rad or m: finite joint limits and offsets
+    "mass": 1e9,            # kg
+    "inertia": 1e12,        # kg m²: every entry of a link inertia tensor
+    "motor_inertia": 1e6,   # kg m²
+    "gear": 1e6,            # |G| within [1e-6, 1e6]
+    "viscous": 1e9,         # N m s / rad
+    "coulomb": 1e9,         # N m
+    "rate": 1e12,           # qd_max, tau_max when finite
+    "gravity": 1e4,         # m/s², each component
+}
+
+
+def _check_bound(values, kind: str, what: str, unit: str = "") -> None:
+    """Raise a ModelError naming ``what`` if any finite entry of ``values`` exceeds ``BOUNDS[kind]``."""
+    arr = np.abs(np.asarray(values, dtype=float))
+    bound = BOUNDS[kind]
+    big = np.isfinite(arr) & (arr > bound)
+    if big.any():
+        worst = float(np.asarray(values, dtype=float).ravel()[int(np.argmax(np.where(big, arr, -1).ravel()))])
+        raise ModelError(f"{what}: {worst:.6g}{unit} is beyond the bound of {bound:g}{unit} kinedyn accepts")
 
 
 def _frozen_array(x, shape, what: str) -> np.ndarray:
+    from .reader import shown
+
     try:
-        arr = np.array(x, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ModelError(f"{what}: expected numbers, got {x!r}") from None
+        kind = np.asarray(x).dtype.kind
+        arr = np.array(x, dtype=np.float64) if kind in "fiu" else None
+    except (TypeError, ValueError, OverflowError):
+        arr = None
+    if arr is None:
+        raise ModelError(f"{what}: expected real numbers, got {shown(x)}") from None
     if arr.shape != shape:
         raise ModelError(f"{what}: expected shape {shape}, got {arr.shape}")
     arr.setflags(write=False)
@@ -39,6 +74,7 @@ def _frozen_array(x, shape, what: str) -> np.ndarray:
 def _check_transform(T: np.ndarray, what: str) -> None:
     if not np.isfinite(T).all():
         raise ModelError(f"{what}: expected finite values")
+    _check_bound(T[:3, 3], "length", f"{what}: translation", " m")
     R = T[:3, :3]
     if np.abs(R.T @ R - np.eye(3)).max() > 1e-9 or np.linalg.det(R) < 0 or \
             np.abs(T[3] - [0, 0, 0, 1]).max() > 0:
@@ -113,10 +149,16 @@ class Link(_Frozen):
     inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
 
     def __post_init__(self):
+        from .reader import shown
+
         what = f"link {self.name!r}"
-        mass = float(self.mass)
-        if not np.isfinite(mass) or mass < 0:
-            raise ModelError(f"{what}: mass: expected a finite number >= 0, got {self.mass!r}")
+        try:
+            mass = float(self.mass) if not isinstance(self.mass, (bool, str, bytes)) else None
+        except (TypeError, ValueError, OverflowError):
+            mass = None
+        if mass is None or not np.isfinite(mass) or mass < 0:
+            raise ModelError(f"{what}: mass: expected a finite number >= 0, got {shown(self.mass)}")
+        _check_bound(mass, "mass", f"{what}: mass", " kg")
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "com", _frozen_array(self.com, (3,), f"{what}: com"))
         inertia = _frozen_array(self.inertia, (3, 3), f"{what}: inertia")
@@ -127,6 +169,8 @@ class Link(_Frozen):
                              f" eigenvalues {np.linalg.eigvalsh(inertia).round(9).tolist()}")
         if not np.isfinite(self.com).all():
             raise ModelError(f"{what}: com: expected finite values")
+        _check_bound(self.com, "length", f"{what}: com", " m")
+        _check_bound(inertia, "inertia", f"{what}: inertia", " kg m²")
         object.__setattr__(self, "inertia", inertia)
 
 
@@ -183,6 +227,8 @@ class Joint(_Frozen):
     dh: dict | None = None
 
     def __post_init__(self):
+        from .reader import shown
+
         what = f"joint {self.name!r}"
         if self.type not in ("R", "P"):
             raise ModelError(f"{what}: type: expected 'R' (revolute) or 'P' (prismatic), got {self.type!r}")
@@ -197,25 +243,34 @@ class Joint(_Frozen):
         axis = axis / norm
         axis.setflags(write=False)
         qlim = _frozen_array(self.qlim, (2,), f"{what}: qlim")
-        if np.isnan(qlim).any() or qlim[0] > qlim[1]:
-            raise ModelError(f"{what}: qlim: expected [lower, upper] with lower <= upper, got {qlim.tolist()}")
+        if np.isnan(qlim).any() or qlim[0] > qlim[1] or qlim[0] == np.inf or qlim[1] == -np.inf:
+            raise ModelError(f"{what}: qlim: expected [lower, upper] with lower <= upper (lower < inf,"
+                             f" upper > -inf), got {qlim.tolist()}")
+        _check_bound(qlim, "position", f"{what}: qlim")
         scalars = {}
         for key, low in (("offset", None), ("qd_max", 0.0), ("tau_max", 0.0), ("motor_inertia", 0.0),
                          ("gear", None), ("viscous", 0.0)):
+            raw = getattr(self, key)
             try:
-                value = float(getattr(self, key))
-            except (TypeError, ValueError):
-                raise ModelError(f"{what}: {key}: expected a number, got {getattr(self, key)!r}") from None
+                value = float(raw) if not isinstance(raw, (bool, str, bytes)) else None
+            except (TypeError, ValueError, OverflowError):
+                value = None
+            if value is None:
+                raise ModelError(f"{what}: {key}: expected a number, got {shown(raw)}")
             if np.isnan(value) or (low is not None and value < low) or \
                     (key not in ("qd_max", "tau_max") and not np.isfinite(value)):
                 raise ModelError(f"{what}: {key}: expected a finite number"
-                                 f"{' >= 0' if low is not None else ''}, got {getattr(self, key)!r}")
+                                 f"{' >= 0' if low is not None else ''}, got {shown(raw)}")
+            kind = {"offset": "length" if self.type == "P" else "position", "qd_max": "rate", "tau_max": "rate"}
+            _check_bound(value, kind.get(key, key), f"{what}: {key}")
             scalars[key] = value
-        if scalars["gear"] == 0:
-            raise ModelError(f"{what}: gear: expected a non-zero gear ratio")
+        if abs(scalars["gear"]) < 1 / BOUNDS["gear"]:
+            raise ModelError(f"{what}: gear: expected a non-zero gear ratio, |G| >= {1 / BOUNDS['gear']:g},"
+                             f" got {scalars['gear']:g}")
         coulomb = _frozen_array(self.coulomb, (2,), f"{what}: coulomb")
         if not np.isfinite(coulomb).all():
             raise ModelError(f"{what}: coulomb: expected finite values")
+        _check_bound(coulomb, "coulomb", f"{what}: coulomb")
         for key, value in (("origin", origin), ("frame", frame), ("axis", axis), ("qlim", qlim),
                            ("coulomb", coulomb), *scalars.items()):
             object.__setattr__(self, key, value)

@@ -15,7 +15,7 @@ import numpy as np
 
 from .._kernels import layout as L
 from ..errors import ArgumentError, ModelError
-from .joint import Joint, Link, _check_transform, _frozen_array
+from .joint import Joint, Link, _check_bound, _check_transform, _frozen_array
 
 __all__ = ["RobotModel"]
 
@@ -171,6 +171,7 @@ class RobotModel(Immutable):
         gravity = _frozen_array(gravity, (3,), f"{name}: gravity")
         if not np.isfinite(gravity).all():
             raise ModelError(f"{name}: gravity: expected finite values")
+        _check_bound(gravity, "gravity", f"{name}: gravity", " m/s²")
         set_ = object.__setattr__
         set_(self, "_frozen", False)
         for key, value in (("name", str(name)), ("description", str(description)), ("source", str(source)),

@@ -55,7 +55,7 @@ from pathlib import Path
 from ..errors import ArgumentError, ModelError
 
 __all__ = ["Limits", "LIMITS", "limits", "read_text", "read_bytes", "load_yaml", "check_path", "shown",
-           "text_field", "int_field"]
+           "text_field", "int_field", "key_names"]
 
 
 def _env_int(name: str, default: int) -> int:
@@ -313,6 +313,15 @@ def text_field(value, where: str, error=ModelError, numbers: bool = False) -> st
     if numbers and isinstance(value, int) and not isinstance(value, bool) and abs(value) < 10**18:
         return str(value)
     raise error(f"{where}: expected text, got {shown(value)}")
+
+
+def key_names(keys) -> list:
+    """Mapping keys for an error message, sorted (keys of any type; each shortened).
+
+    >>> key_names({"b", "a", 3})
+    ['3', 'a', 'b']
+    """
+    return sorted((k if isinstance(k, str) else shown(k))[:60] for k in keys)
 
 
 def int_field(value, where: str, low: int, high: int, error=ModelError) -> int:

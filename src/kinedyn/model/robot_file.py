@@ -13,6 +13,7 @@ import numpy as np
 from .._io import write_text_atomic
 from ..errors import ModelError
 from . import reader
+from .joint import _check_bound
 from .model import RobotModel
 from .spec import joint_from_spec, joint_to_spec, number, transform, transform_to_spec, vector
 
@@ -27,16 +28,22 @@ def from_mapping(data, where: str, cls=RobotModel) -> RobotModel:
         raise ModelError(f"{where}: expected a mapping at the top level, got {type(data).__name__}")
     unknown = set(data) - TOP_KEYS
     if unknown:
-        raise ModelError(f"{where}: unknown top-level fields {sorted(unknown)}; expected some of {sorted(TOP_KEYS)}")
+        raise ModelError(f"{where}: unknown top-level fields {reader.key_names(unknown)};"
+                         f" expected some of {sorted(TOP_KEYS)}")
     version = data.get("kinedyn", FORMAT_VERSION)
-    if version != FORMAT_VERSION:
-        raise ModelError(f"{where}: kinedyn: expected format version {FORMAT_VERSION}, got {version!r}")
-    convention = data.get("convention", "standard")
+    if isinstance(version, bool) or version != FORMAT_VERSION:
+        raise ModelError(f"{where}: kinedyn: expected format version {FORMAT_VERSION}, got {reader.shown(version)}")
+    convention = reader.text_field(data.get("convention", "standard"), f"{where}: convention")
     if convention not in ("standard", "modified", "general"):
-        raise ModelError(f"{where}: convention: expected standard, modified or general, got {convention!r}")
+        raise ModelError(f"{where}: convention: expected standard, modified or general, got {reader.shown(convention)}")
+    texts = {key: reader.text_field(data[key], f"{where}: {key}", numbers=key == "name")
+             for key in ("name", "description", "source", "base_name") if data.get(key) is not None}
     rows = data.get("joints")
     if not isinstance(rows, list) or not rows:
         raise ModelError(f"{where}: joints: expected a non-empty list of joints")
+    if len(rows) > reader.LIMITS.max_joints:
+        raise ModelError(f"{where}: joints: {len(rows)} joints, over the limit of {reader.LIMITS.max_joints}"
+                         " (kinedyn.model.reader.limits(max_joints=...))")
     pairs = [joint_from_spec(row, i, convention, where) for i, row in enumerate(rows)]
     n = len(pairs)
     configs = {}
@@ -44,18 +51,20 @@ def from_mapping(data, where: str, cls=RobotModel) -> RobotModel:
     if not isinstance(raw_configs, dict):
         raise ModelError(f"{where}: configs: expected a mapping of name to a list of {n} joint values")
     for key, q in raw_configs.items():
-        configs[str(key)] = vector(q, n, f"{where}: configs.{key}", angle=True)
+        key = reader.text_field(key, f"{where}: configs: a configuration name", numbers=True)
+        configs[key] = vector(q, n, f"{where}: configs.{key}", angle=True)
     kwargs = {}
     if "gravity" in data:
         kwargs["gravity"] = vector(data["gravity"], 3, f"{where}: gravity")
+        _check_bound(kwargs["gravity"], "gravity", f"{where}: gravity", " m/s²")
     for key in ("base", "tool"):
         if key in data:
             kwargs[key] = transform(data[key], f"{where}: {key}")
     try:
         return cls([p[0] for p in pairs], [p[1] for p in pairs],
-                   name=str(data.get("name", Path(where).stem)), description=str(data.get("description", "")),
-                   source=str(data.get("source", "")).strip(), convention=convention, configs=configs,
-                   base_name=str(data.get("base_name", "base")), **kwargs)
+                   name=texts.get("name", Path(where).stem), description=texts.get("description", ""),
+                   source=texts.get("source", "").strip(), convention=convention, configs=configs,
+                   base_name=texts.get("base_name", "base"), **kwargs)
     except ModelError as err:
         raise ModelError(f"{where}: {err}") from None
 

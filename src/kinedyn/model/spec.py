@@ -13,7 +13,8 @@ import numpy as np
 
 from .. import spatial
 from ..errors import ModelError
-from .joint import Joint, Link, _check_transform
+from .joint import Joint, Link, _check_bound, _check_transform
+from .reader import key_names, shown, text_field
 
 _NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 _ANGLE = re.compile(rf"^\s*([+-])?\s*({_NUMBER})?\s*\*?\s*(pi)?\s*(?:/\s*({_NUMBER}))?\s*(deg)?\s*$")
@@ -28,20 +29,32 @@ JOINT_KEYS = {"name", "type", "qlim", "qd_max", "tau_max", "link", "motor", "fri
               *DH_KEYS, "origin", "axis", "offset", "frame", *FLAT_ALIASES}
 
 
-def number(value, where: str, angle: bool = False) -> float:
-    """A float from a number or, for angles, a string such as ``"pi/2"``, ``"-90deg"``.
+def number(value, where: str, angle: bool = False, allow_inf: bool = False) -> float:
+    """A finite float (``±inf`` too with ``allow_inf``; never NaN) from a number or, for angles, ``"pi/2"``, ``"-90deg"``.
 
     >>> number("-pi/2", "alpha", angle=True) == -math.pi / 2
     True
     >>> number("90 deg", "alpha", angle=True)
     1.5707963267948966
     """
+    x = _number(value, where, angle)
+    if math.isnan(x) or (math.isinf(x) and not allow_inf):
+        raise ModelError(f"{where}: expected a finite number, got {shown(value)}")
+    return x
+
+
+def _number(value, where: str, angle: bool) -> float:
     if isinstance(value, bool):
-        raise ModelError(f"{where}: expected a number, got {value!r}")
+        raise ModelError(f"{where}: expected a number, got {shown(value)}")
     if isinstance(value, (int, float, np.floating, np.integer)):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:
+            raise ModelError(f"{where}: {shown(value)} is too large a number") from None
     if isinstance(value, str):
         text = value.strip().lower()
+        if len(text) > 100:
+            raise ModelError(f"{where}: expected a number, got {shown(value)}")
         try:
             return float(text)
         except ValueError:
@@ -54,21 +67,21 @@ def number(value, where: str, angle: bool = False) -> float:
                 x *= math.pi
             if div:
                 if float(div) == 0.0:
-                    raise ModelError(f"{where}: expected a number, got {value!r} (division by zero)")
+                    raise ModelError(f"{where}: expected a number, got {shown(value)} (division by zero)")
                 x /= float(div)
             if deg:
                 x = math.radians(x)
             return -x if sign == "-" else x
         hint = " (a number, or an angle such as 'pi/2', '-90deg')" if angle else ""
-        raise ModelError(f"{where}: expected a number{hint}, got {value!r}")
-    raise ModelError(f"{where}: expected a number, got {value!r}")
+        raise ModelError(f"{where}: expected a number{hint}, got {shown(value)}")
+    raise ModelError(f"{where}: expected a number, got {shown(value)}")
 
 
-def vector(value, size: int, where: str, angle: bool = False) -> np.ndarray:
-    """A float vector of ``size`` entries (angle strings allowed when ``angle``)."""
+def vector(value, size: int, where: str, angle: bool = False, allow_inf: bool = False) -> np.ndarray:
+    """A float vector of ``size`` entries (angle strings allowed when ``angle``; ``±inf`` with ``allow_inf``)."""
     if not isinstance(value, (list, tuple, np.ndarray)) or len(value) != size:
-        raise ModelError(f"{where}: expected a list of {size} numbers, got {value!r}")
-    return np.array([number(v, f"{where}[{i}]", angle) for i, v in enumerate(value)])
+        raise ModelError(f"{where}: expected a list of {size} numbers, got {shown(value)}")
+    return np.array([number(v, f"{where}[{i}]", angle, allow_inf) for i, v in enumerate(value)])
 
 
 def transform(value, where: str) -> np.ndarray:
@@ -76,7 +89,7 @@ def transform(value, where: str) -> np.ndarray:
     if isinstance(value, dict):
         unknown = set(value) - {"xyz", "rpy", "matrix"}
         if unknown:
-            raise ModelError(f"{where}: unknown keys {sorted(unknown)}; expected xyz and rpy, or matrix")
+            raise ModelError(f"{where}: unknown keys {key_names(unknown)}; expected xyz and rpy, or matrix")
         if "matrix" in value:
             return transform(value["matrix"], f"{where}.matrix")
         xyz = vector(value.get("xyz", [0, 0, 0]), 3, f"{where}.xyz")
@@ -86,7 +99,7 @@ def transform(value, where: str) -> np.ndarray:
         T = np.array([vector(row, 4, f"{where}[{i}]") for i, row in enumerate(value)])
         _check_transform(T, where)
         return T
-    raise ModelError(f"{where}: expected {{xyz: [x, y, z], rpy: [r, p, y]}} or a 4x4 matrix, got {value!r}")
+    raise ModelError(f"{where}: expected {{xyz: [x, y, z], rpy: [r, p, y]}} or a 4x4 matrix, got {shown(value)}")
 
 
 def transform_to_spec(T: np.ndarray) -> dict:
@@ -103,22 +116,22 @@ def inertia(value, where: str) -> np.ndarray:
         keys = ("xx", "yy", "zz", "xy", "xz", "yz")
         unknown = set(value) - set(keys)
         if unknown:
-            raise ModelError(f"{where}: unknown keys {sorted(unknown)}; expected some of {', '.join(keys)}")
+            raise ModelError(f"{where}: unknown keys {key_names(unknown)}; expected some of {', '.join(keys)}")
         xx, yy, zz, xy, xz, yz = (number(value.get(k, 0.0), f"{where}.{k}") for k in keys)
         return np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])
     if isinstance(value, (list, tuple, np.ndarray)) and len(value) == 3:
         return np.array([vector(row, 3, f"{where}[{i}]") for i, row in enumerate(value)])
     raise ModelError(f"{where}: expected {{xx: .., yy: .., zz: .., xy: .., xz: .., yz: ..}} or a 3x3 matrix,"
-                     f" got {value!r}")
+                     f" got {shown(value)}")
 
 
 def _section(spec: dict, key: str, allowed: tuple, where: str) -> dict:
     value = spec.get(key, {}) or {}
     if not isinstance(value, dict):
-        raise ModelError(f"{where}.{key}: expected a mapping with keys {', '.join(allowed)}, got {value!r}")
+        raise ModelError(f"{where}.{key}: expected a mapping with keys {', '.join(allowed)}, got {shown(value)}")
     unknown = set(value) - set(allowed)
     if unknown:
-        raise ModelError(f"{where}.{key}: unknown keys {sorted(unknown)}; expected some of {', '.join(allowed)}")
+        raise ModelError(f"{where}.{key}: unknown keys {key_names(unknown)}; expected some of {', '.join(allowed)}")
     return value
 
 
@@ -135,24 +148,28 @@ def _nest_flat_keys(spec: dict) -> dict:
 def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Joint, Link]:
     """Build the Joint and Link of joint ``index`` (0-based) from its specification."""
     if not isinstance(spec, dict):
-        raise ModelError(f"{where}: joint {index + 1}: expected a mapping of fields, got {spec!r}")
-    name = str(spec.get("name", f"q{index + 1}"))
+        raise ModelError(f"{where}: joint {index + 1}: expected a mapping of fields, got {shown(spec)}")
+    name = text_field(spec.get("name", f"q{index + 1}"), f"{where}: joint {index + 1}: name")
     at = f"{where}: joint {index + 1} ({name})"
     unknown = set(spec) - JOINT_KEYS
     if unknown:
-        raise ModelError(f"{at}: unknown fields {sorted(unknown)}")
+        raise ModelError(f"{at}: unknown fields {key_names(unknown)}")
     spec = _nest_flat_keys(spec)
     jtype = spec.get("type", "R")
     if jtype not in ("R", "P"):
-        raise ModelError(f"{at}: type: expected R (revolute) or P (prismatic), got {jtype!r}")
+        raise ModelError(f"{at}: type: expected R (revolute) or P (prismatic), got {shown(jtype)}")
     unit = 1.0 if jtype == "P" else None
     kw = {}
     if convention in ("standard", "modified"):
         misplaced = {"origin", "axis", "offset", "frame"} & set(spec)
         if misplaced:
-            raise ModelError(f"{at}: fields {sorted(misplaced)} belong to convention 'general', not {convention!r}")
+            raise ModelError(f"{at}: fields {sorted(misplaced)} belong to convention 'general', not {shown(convention)}")
         a, alpha, d, theta = (number(spec.get(k, 0.0), f"{at}: {k}", angle=k in ("alpha", "theta"))
                               for k in DH_KEYS)
+        for key, value in (("a", a), ("d", d)):
+            _check_bound(value, "length", f"{at}: {key}", " m")
+        for key, value in (("alpha", alpha), ("theta", theta)):
+            _check_bound(value, "position", f"{at}: {key}")
         kw.update(_dh_placement(convention, jtype, a, alpha, d, theta))
         kw["dh"] = {"a": a, "alpha": alpha, "d": d, "theta": theta}
     elif convention == "general":
@@ -164,12 +181,12 @@ def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Join
         kw["offset"] = number(spec.get("offset", 0.0), f"{at}: offset", angle=unit is None)
         kw["frame"] = transform(spec.get("frame", {}), f"{at}: frame")
     else:
-        raise ModelError(f"{where}: convention: expected standard, modified or general, got {convention!r}")
+        raise ModelError(f"{where}: convention: expected standard, modified or general, got {shown(convention)}")
     if "qlim" in spec:
-        kw["qlim"] = vector(spec["qlim"], 2, f"{at}: qlim", angle=unit is None)
+        kw["qlim"] = vector(spec["qlim"], 2, f"{at}: qlim", angle=unit is None, allow_inf=True)
     for key in ("qd_max", "tau_max"):
         if key in spec:
-            kw[key] = number(spec[key], f"{at}: {key}")
+            kw[key] = number(spec[key], f"{at}: {key}", allow_inf=True)
     motor = _section(spec, "motor", ("inertia", "gear"), at)
     friction = _section(spec, "friction", ("viscous", "coulomb"), at)
     link = _section(spec, "link", ("mass", "com", "inertia", "name"), at)
@@ -190,7 +207,7 @@ def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Join
         joint = Joint(name, jtype, **kw)
     except ModelError as err:
         raise ModelError(f"{at}: {str(err).split(': ', 1)[-1]}") from None
-    link_name = str(link.get("name", spec.get("link_name", f"link{index + 1}")))
+    link_name = text_field(link.get("name", spec.get("link_name", f"link{index + 1}")), f"{at}: link.name")
     lkw = {}
     if "mass" in link:
         lkw["mass"] = number(link["mass"], f"{at}: link.mass")

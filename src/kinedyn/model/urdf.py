@@ -122,14 +122,68 @@ def _build(data: bytes, cls, tip, base, where: str, extras: dict) -> RobotModel:
         raise ModelError(f"{where}: {err}") from None
 
 
+#: What kinedyn reads in <link>, <joint> and <inertial>: (attributes, child elements), and each child's attributes.
+#: Anything else there (not namespaced, e.g. ``<orgin>``, ``lowr=``, ``<limits>``) is a ModelError: a typo
+#: would otherwise silently give a default (a joint at its parent's origin, an unlimited joint).
+KNOWN = {
+    "link": ({"name"}, {"inertial", "visual", "collision"}),
+    "joint": ({"name", "type"}, {"origin", "parent", "child", "axis", "calibration", "dynamics", "limit", "mimic",
+                                 "safety_controller"}),
+    "inertial": (set(), {"origin", "mass", "inertia"}),
+}
+KNOWN_ATTRIBUTES = {
+    "origin": {"xyz", "rpy"}, "axis": {"xyz"}, "parent": {"link"}, "child": {"link"},
+    "limit": {"lower", "upper", "effort", "velocity"}, "dynamics": {"damping", "friction"},
+    "mimic": {"joint", "multiplier", "offset"}, "calibration": {"rising", "falling", "reference_position"},
+    "safety_controller": {"soft_lower_limit", "soft_upper_limit", "k_position", "k_velocity"},
+    "mass": {"value"}, "inertia": set(INERTIA_KEYS),
+}
+
+
+def _hint(name: str, known) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(name, sorted(known), n=1)
+    return f" (did you mean {close[0]}?)" if close else ""
+
+
+def _check_known(el, where: str) -> None:
+    """Refuse unknown (not namespaced) attributes and child elements of a <link>, <joint> or <inertial>."""
+    attrs, children = KNOWN[el.tag]
+    for key in el.attrib:
+        if "{" not in key and key not in attrs:
+            raise ModelError(f"{where}: <{el.tag}> has an unknown attribute {reader.shown(key)}{_hint(key, attrs)};"
+                             f" kinedyn reads {', '.join(sorted(attrs)) or 'none'}")
+    seen = set()
+    for sub in el:
+        if not isinstance(sub.tag, str) or sub.tag.startswith("{"):
+            continue  # comments, processing instructions, namespaced extensions
+        if sub.tag not in children:
+            raise ModelError(f"{where}: <{el.tag}> has an unknown element <{sub.tag[:40]}>"
+                             f"{_hint(sub.tag, children)}; kinedyn reads <{'>, <'.join(sorted(children))}>")
+        if sub.tag in seen and sub.tag not in ("visual", "collision"):
+            raise ModelError(f"{where}: <{el.tag}> has <{sub.tag}> twice")
+        seen.add(sub.tag)
+        if sub.tag == "inertial":
+            _check_known(sub, where)
+            continue
+        known = KNOWN_ATTRIBUTES.get(sub.tag)
+        if known is None or sub.getparent().tag == "link":
+            continue  # <visual>, <collision>: never read
+        for key in sub.attrib:
+            if "{" not in key and key not in known:
+                raise ModelError(f"{where}: <{sub.tag}> has an unknown attribute {reader.shown(key)}"
+                                 f"{_hint(key, known)}; kinedyn reads {', '.join(sorted(known))}")
+
+
 def _numbers(text, count: int, where: str, finite: bool = True) -> np.ndarray:
     try:
-        values = np.array([float(v) for v in str(text).split()])
-    except ValueError:
+        values = np.array([float(v) for v in str(text).split()[:count + 1]])
+    except (ValueError, OverflowError):
         values = np.zeros(0)
     if len(values) != count or np.isnan(values).any() or (finite and not np.isfinite(values).all()):
         kind = "finite numbers" if finite else "numbers"
-        raise ModelError(f"{where}: expected {count} {kind}, got {text!r}")
+        raise ModelError(f"{where}: expected {count} {kind}, got {reader.shown(text)}")
     return values
 
 
@@ -166,7 +220,8 @@ def _check_joint(el, where: str) -> str:
     name = el.get("name")
     if not name:
         raise ModelError(f"{where}: a <joint> has no name")
-    at = f"{where}: joint {name!r}"
+    at = f"{where}: joint {reader.shown(name)}"
+    _check_known(el, at)
     jtype = el.get("type")
     if not jtype:
         raise ModelError(f"{at}: no type; expected one of {', '.join(JOINT_TYPES)}")
@@ -261,11 +316,16 @@ def _parse(data: bytes, where: str):
     if not root.get("name"):  # required by the specification, missing in some files: use the file's name
         root.set("name", Path(where).name.split(".")[0] or "robot")
     data = etree.tostring(root)  # entities expanded, no DOCTYPE: yourdfpy parses what was checked
+    count = len(root.findall("link")) + len(root.findall("joint"))
+    if count > 2 * reader.LIMITS.max_joints + 1:
+        raise ModelError(f"{where}: {count} links and joints, over the limit of {reader.LIMITS.max_joints} joints"
+                         " (kinedyn.model.reader.limits(max_joints=...))")
     inertials = {}
     for el in root.findall("link"):
         name = el.get("name")
         if not name:
             raise ModelError(f"{where}: a <link> has no name")
+        _check_known(el, f"{where}: link {reader.shown(name)}")
         if name in inertials:
             raise ModelError(f"{where}: link {name!r} is defined twice")
         inertial = el.find("inertial")

@@ -44,7 +44,7 @@ def _chain(value, where: str, shared: dict, directory: Path | None, default_name
         return robot_file.from_mapping(data, where, cls), None
     if not isinstance(value, str) or not value.strip():
         raise ModelError(f"{where}: expected a robot-file mapping, the name of an entry of 'robots', a built-in"
-                         f" robot name or a robot file path, got {value!r}")
+                         f" robot name or a robot file path, got {reader.shown(value)}")
     if value in shared:
         return shared[value], None
     if value in _robots.models():
@@ -62,7 +62,7 @@ def _chain(value, where: str, shared: dict, directory: Path | None, default_name
         except KinedynError as err:
             raise ModelError(f"{where}: {err}") from None
     names = sorted(shared) + _robots.models()
-    raise ModelError(f"{where}: no robot {value!r} in 'robots', among the built-in robots ({', '.join(names)})"
+    raise ModelError(f"{where}: no robot {reader.shown(value)} in 'robots', among the built-in robots ({', '.join(names)})"
                      " or as a .yaml/.urdf file")
 
 
@@ -79,7 +79,7 @@ def _actuated(value, robot, where: str) -> tuple:
             out.append(v - 1)
         else:
             raise ModelError(f"{where}: expected joint numbers 1..{robot.n} or joint names"
-                             f" ({', '.join(robot.joint_names)}), got {v!r}")
+                             f" ({', '.join(robot.joint_names)}), got {reader.shown(v)}")
     return tuple(out)
 
 
@@ -91,7 +91,7 @@ def _config(mech: Mechanism, key: str, value, where: str, resolved: dict) -> np.
                          " 'pose' (solved by inverse kinematics) or 'qa' (forward kinematics), and optionally 'near'")
     unknown = set(value) - CONFIG_KEYS
     if unknown:
-        raise ModelError(f"{where}: configs.{key}: unknown keys {sorted(unknown)}; expected pose or qa, and near")
+        raise ModelError(f"{where}: configs.{key}: unknown keys {reader.key_names(unknown)}; expected pose or qa, and near")
     from .position import solve_fk, solve_ik
 
     near = value.get("near")
@@ -99,7 +99,7 @@ def _config(mech: Mechanism, key: str, value, where: str, resolved: dict) -> np.
         near = next(iter(resolved.values()), np.zeros(mech.n))
     elif isinstance(near, str):
         if near not in resolved:
-            raise ModelError(f"{where}: configs.{key}.near: no configuration {near!r} above this one")
+            raise ModelError(f"{where}: configs.{key}.near: no configuration {reader.shown(near)} above this one")
         near = resolved[near]
     else:
         near = vector(near, mech.n, f"{where}: configs.{key}.near", angle=True)
@@ -121,17 +121,17 @@ def from_mapping(data, where: str = "mechanism", directory=None) -> Mechanism:
         raise ModelError(f"{where}: expected a mapping at the top level, got {type(data).__name__}")
     unknown = set(data) - TOP_KEYS
     if unknown:
-        raise ModelError(f"{where}: unknown top-level fields {sorted(unknown)}; expected some of {sorted(TOP_KEYS)}")
+        raise ModelError(f"{where}: unknown top-level fields {reader.key_names(unknown)}; expected some of {sorted(TOP_KEYS)}")
     if data.get("kind") != "parallel":
-        raise ModelError(f"{where}: kind: expected 'parallel' (a mechanism file), got {data.get('kind')!r}")
-    if data.get("kinedyn", FORMAT_VERSION) != FORMAT_VERSION:
-        raise ModelError(f"{where}: kinedyn: expected format version {FORMAT_VERSION}, got {data.get('kinedyn')!r}")
+        raise ModelError(f"{where}: kind: expected 'parallel' (a mechanism file), got {reader.shown(data.get('kind'))}")
+    if isinstance(data.get("kinedyn"), bool) or data.get("kinedyn", FORMAT_VERSION) != FORMAT_VERSION:
+        raise ModelError(f"{where}: kinedyn: expected format version {FORMAT_VERSION}, got {reader.shown(data.get('kinedyn'))}")
     planar = data.get("planar", False)
     if not isinstance(planar, bool):
-        raise ModelError(f"{where}: planar: expected true or false, got {planar!r}")
+        raise ModelError(f"{where}: planar: expected true or false, got {reader.shown(planar)}")
     platform = data.get("platform", "rigid")
     if platform not in PLATFORMS:
-        raise ModelError(f"{where}: platform: expected 'rigid' or 'point', got {platform!r}")
+        raise ModelError(f"{where}: platform: expected 'rigid' or 'point', got {reader.shown(platform)}")
     directory = Path(directory) if directory is not None else None
     shared = {}
     robots = data.get("robots") or {}
@@ -139,38 +139,41 @@ def from_mapping(data, where: str = "mechanism", directory=None) -> Mechanism:
         raise ModelError(f"{where}: robots: expected a mapping of name to a robot-file mapping")
     for key, value in robots.items():
         if not isinstance(value, dict):
-            raise ModelError(f"{where}: robots.{key}: expected a robot-file mapping, got {value!r}")
+            raise ModelError(f"{where}: robots.{key}: expected a robot-file mapping, got {reader.shown(value)}")
+        key = reader.text_field(key, f"{where}: robots: a robot name", numbers=True)
         spec = dict(value)
-        spec.setdefault("name", str(key))
-        shared[str(key)] = robot_file.from_mapping(spec, f"{where}: robots.{key}", _robot_class())
+        spec.setdefault("name", key)
+        shared[key] = robot_file.from_mapping(spec, f"{where}: robots.{key}", _robot_class())
     rows = data.get("legs")
     if not isinstance(rows, list) or not rows:
         raise ModelError(f"{where}: legs: expected a non-empty list of legs")
     legs = []
     for i, row in enumerate(rows):
         if not isinstance(row, dict):
-            raise ModelError(f"{where}: legs[{i}]: expected a mapping of fields, got {row!r}")
-        name = str(row.get("name", f"leg{i + 1}"))
+            raise ModelError(f"{where}: legs[{i}]: expected a mapping of fields, got {reader.shown(row)}")
+        name = reader.text_field(row.get("name", f"leg{i + 1}"), f"{where}: legs[{i}].name", numbers=True)
         at = f"{where}: leg {i + 1} ({name})"
         unknown = set(row) - LEG_KEYS
         if unknown:
-            raise ModelError(f"{at}: unknown fields {sorted(unknown)}; expected some of {sorted(LEG_KEYS)}")
+            raise ModelError(f"{at}: unknown fields {reader.key_names(unknown)}; expected some of {sorted(LEG_KEYS)}")
         if "robot" not in row:
             raise ModelError(f"{at}: robot: missing (the leg's serial chain)")
         robot, ref = _chain(row["robot"], f"{at}: robot", shared, directory, name)
         contact = row.get("contact", "rigid")
         if contact not in CONTACTS:
-            raise ModelError(f"{at}: contact: expected 'rigid' or 'point', got {contact!r}")
+            raise ModelError(f"{at}: contact: expected 'rigid' or 'point', got {reader.shown(contact)}")
         kw = {key: transform(row[key], f"{at}: {key}") for key in ("placement", "attachment") if key in row}
         act = _actuated(row.get("actuated"), robot, f"{at}: actuated")
         try:
             legs.append(Leg(name, robot, contact=contact, actuated=act, reference=ref, **kw))
         except ModelError as err:
             raise ModelError(f"{at}: {str(err).split(': ', 1)[-1]}") from None
-    name = str(data.get("name", Path(where).stem))
+    name = reader.text_field(data.get("name", Path(where).stem), f"{where}: name", numbers=True)
+    description = reader.text_field(data.get("description", ""), f"{where}: description")
+    source = reader.text_field(data.get("source", ""), f"{where}: source")
     try:
-        mech = Mechanism(legs, planar=planar, platform=platform, name=name,
-                         description=str(data.get("description", "")), source=str(data.get("source", "")).strip())
+        mech = Mechanism(legs, planar=planar, platform=platform, name=name, description=description,
+                         source=source.strip())
     except ModelError as err:
         raise ModelError(f"{where}: {err}") from None
     raw = data.get("configs") or {}
@@ -178,7 +181,8 @@ def from_mapping(data, where: str = "mechanism", directory=None) -> Mechanism:
         raise ModelError(f"{where}: configs: expected a mapping of name to a configuration")
     resolved = {}
     for key, value in raw.items():
-        resolved[str(key)] = _config(mech, str(key), value, where, resolved)
+        key = reader.text_field(key, f"{where}: configs: a configuration name", numbers=True)
+        resolved[key] = _config(mech, key, value, where, resolved)
     try:
         return mech.replace(configs=resolved) if resolved else mech
     except ModelError as err:

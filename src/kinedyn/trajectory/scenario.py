@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import KinedynError, ModelError
+from ..model.reader import key_names, shown, text_field
 from .cartesian import PathError, PathFailure, cartesian
 from .interference import check_interference
 from .joint import METHODS, joint
@@ -70,15 +71,15 @@ class Scenario:
         ``"keep"`` (that of the segment).
         """
         if isinstance(index, bool) or not isinstance(index, (int, np.integer)) or not 0 <= index < len(self.segments):
-            raise ScenarioError(f"index: expected a segment number 0..{len(self.segments) - 1}, got {index!r}")
+            raise ScenarioError(f"index: expected a segment number 0..{len(self.segments) - 1}, got {shown(index)}")
         if motion not in MOTIONS:
-            raise ScenarioError(f"motion: expected one of {', '.join(MOTIONS)}, got {motion!r}")
+            raise ScenarioError(f"motion: expected one of {', '.join(MOTIONS)}, got {shown(motion)}")
         if method not in METHODS:
-            raise ScenarioError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+            raise ScenarioError(f"method: expected one of {', '.join(METHODS)}, got {shown(method)}")
         segs = list(self.segments)
         duration = segs[index].duration if isinstance(duration, str) and duration == "keep" else duration
         if duration is not None and not (isinstance(duration, (int, float, np.floating)) and 0 < duration < np.inf):
-            raise ScenarioError(f"duration: expected a positive number of seconds, None or 'keep', got {duration!r}")
+            raise ScenarioError(f"duration: expected a positive number of seconds, None or 'keep', got {shown(duration)}")
         duration = None if duration is None else float(duration)
         segs[index] = Segment(motion, duration, method, _label(self.position_names, index, motion))
         row = {"motion": motion, **({"method": method} if motion == "joint" else {}),
@@ -109,14 +110,17 @@ class _Reader:
 
     def mapping(self, value, name, allowed, required=()):
         if not isinstance(value, dict):
-            self.fail(name, f"expected a mapping with keys {', '.join(sorted(allowed))}, got {value!r}")
+            self.fail(name, f"expected a mapping with keys {', '.join(sorted(allowed))}, got {shown(value)}")
         unknown = set(value) - set(allowed)
         if unknown:
-            self.fail(name, f"unknown keys {sorted(unknown)}; expected some of {sorted(allowed)}")
+            self.fail(name, f"unknown keys {key_names(unknown)}; expected some of {sorted(allowed)}")
         missing = [k for k in required if k not in value]
         if missing:
             self.fail(name, f"missing {', '.join(missing)}")
         return value
+
+    def text(self, value, name):
+        return text_field(value, f"{self.where}: {name}", ScenarioError, numbers=True)
 
     def number(self, value, name, positive=False, angle=False):
         from ..model.spec import number
@@ -126,12 +130,12 @@ class _Reader:
         except ModelError as err:
             raise ScenarioError(f"{self.where}: {err}") from None
         if not np.isfinite(x) or (positive and x <= 0):
-            self.fail(name, f"expected a {'positive ' if positive else ''}finite number, got {value!r}")
+            self.fail(name, f"expected a {'positive ' if positive else ''}finite number, got {shown(value)}")
         return x
 
     def vector(self, value, size, name, angle=False):
         if not isinstance(value, (list, tuple)) or len(value) != size:
-            self.fail(name, f"expected a list of {size} numbers, got {value!r}")
+            self.fail(name, f"expected a list of {size} numbers, got {shown(value)}")
         return np.array([self.number(v, f"{name}[{i}]", angle=angle) for i, v in enumerate(value)])
 
     def pose(self, value, name, extra=()):
@@ -150,8 +154,8 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
     rd = _Reader(where)
     rd.mapping(data, "top level", TOP_KEYS, required=("robot", "positions", "segments"))
     version = data.get("kinedyn_scenario", FORMAT_VERSION)
-    if version != FORMAT_VERSION:
-        rd.fail("kinedyn_scenario", f"expected format version {FORMAT_VERSION}, got {version!r}")
+    if isinstance(version, bool) or version != FORMAT_VERSION:
+        rd.fail("kinedyn_scenario", f"expected format version {FORMAT_VERSION}, got {shown(version)}")
     robot = _robot(rd, data["robot"], base_dir, kd)
     if "tool" in data:
         robot = robot.replace(tool=robot.tool @ rd.pose(data["tool"], "tool"))
@@ -163,7 +167,7 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
         obstacles.append(_table(rd, data["table"]))
     boxes = data.get("boxes") or []
     if not isinstance(boxes, list):
-        rd.fail("boxes", f"expected a list of boxes, got {boxes!r}")
+        rd.fail("boxes", f"expected a list of boxes, got {shown(boxes)}")
     for i, b in enumerate(boxes):
         at = f"boxes[{i}]"
         rd.mapping(b, at, {"name", "xyz", "rpy", "size"}, required=("size",))
@@ -171,7 +175,7 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
         if np.any(size <= 0):
             rd.fail(f"{at}.size", f"expected positive edge lengths, got {size.tolist()}")
         obstacles.append(Box(rd.pose({k: b[k] for k in ("xyz", "rpy") if k in b}, at), size / 2,
-                             str(b.get("name", f"box{i + 1}"))))
+                             rd.text(b.get("name", f"box{i + 1}"), f"{at}.name")))
     points = _pegs(rd, data.get("block"))
     capsules = ()
     links = data.get("links")
@@ -179,7 +183,7 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
         rd.mapping(links, "links", {"radius", "first"}, required=("radius",))
         first = links.get("first", 2)
         if not isinstance(first, int) or isinstance(first, bool) or not 1 <= first <= robot.n:
-            rd.fail("links.first", f"expected a link index 1..{robot.n}, got {first!r}")
+            rd.fail("links.first", f"expected a link index 1..{robot.n}, got {shown(first)}")
         capsules = link_capsules(robot, rd.number(links["radius"], "links.radius", positive=True), first)
     try:
         scene = Scene(obstacles, points, capsules)
@@ -191,13 +195,14 @@ def parse_scenario(data, where: str = "scenario", base_dir=None) -> Scenario:
     rd.mapping(check, "check", {"dt", "contact_tol"})
     dt = rd.number(check.get("dt", 0.005), "check.dt", positive=True)
     tol = rd.number(check.get("contact_tol", 1e-6), "check.contact_tol", positive=True)
-    return Scenario(str(data.get("name", Path(where).stem)), str(data.get("description", "")).strip(), robot,
+    return Scenario(rd.text(data.get("name", Path(where).stem), "name"), rd.text(data.get("description", ""),
+                                                                                   "description").strip(), robot,
                     scene, names, poses, qs, segments, q0, dt, tol, where, dict(data))
 
 
 def _robot(rd, spec, base_dir, kd):
     if not isinstance(spec, str) or not spec:
-        rd.fail("robot", f"expected a built-in robot name or a robot file path, got {spec!r}")
+        rd.fail("robot", f"expected a built-in robot name or a robot file path, got {shown(spec)}")
     if Path(spec).suffix.lower() == ".xacro":
         from ..model import xacro_sandbox
 
@@ -214,7 +219,7 @@ def _robot(rd, spec, base_dir, kd):
 def _joint_values(rd, robot, value, name):
     if isinstance(value, str):
         if value not in robot.configs:
-            rd.fail(name, f"{robot.name} has no configuration {value!r}; expected one of {', '.join(robot.configs)}"
+            rd.fail(name, f"{robot.name} has no configuration {shown(value)}; expected one of {', '.join(robot.configs)}"
                     " or a list of joint values")
         return np.array(robot.configs[value])
     q = rd.vector(value, robot.n, name, angle=True)
@@ -228,7 +233,7 @@ def _joint_values(rd, robot, value, name):
 
 def _table(rd, spec):
     rd.mapping(spec, "table", {"height", "point", "normal", "name"})
-    name = str(spec.get("name", "table"))
+    name = rd.text(spec.get("name", "table"), "table.name")
     if "height" in spec and "point" in spec:
         rd.fail("table", "give either height (a horizontal table) or point and normal, not both")
     if "point" in spec:
@@ -247,23 +252,24 @@ def _pegs(rd, block):
     rd.mapping(block, "block", {"pegs", "name"}, required=("pegs",))
     pegs = block["pegs"]
     if not isinstance(pegs, list) or not pegs:
-        rd.fail("block.pegs", f"expected a non-empty list of points in the tool frame, got {pegs!r}")
+        rd.fail("block.pegs", f"expected a non-empty list of points in the tool frame, got {shown(pegs)}")
     out = []
     for i, p in enumerate(pegs):
         at = f"block.pegs[{i}]"
         rd.mapping(p, at, {"name", "xyz"}, required=("xyz",))
-        out.append(AttachedPoint(str(p.get("name", f"peg{i + 1}")), "tool", rd.vector(p["xyz"], 3, f"{at}.xyz")))
+        out.append(AttachedPoint(rd.text(p.get("name", f"peg{i + 1}"), f"{at}.name"), "tool",
+                                 rd.vector(p["xyz"], 3, f"{at}.xyz")))
     return tuple(out)
 
 
 def _positions(rd, robot, spec):
     if not isinstance(spec, list) or len(spec) < 2:
-        rd.fail("positions", f"expected a list of at least 2 positions, got {spec!r}")
+        rd.fail("positions", f"expected a list of at least 2 positions, got {shown(spec)}")
     names, poses, qs = [], [], []
     for i, p in enumerate(spec):
         at = f"positions[{i}]"
         rd.mapping(p, at, {"name", "xyz", "rpy", "from_q"})
-        name = str(p.get("name", i + 1))
+        name = rd.text(p.get("name", i + 1), f"{at}.name")
         if "from_q" in p:
             if "xyz" in p or "rpy" in p:
                 rd.fail(at, "give either xyz/rpy (a pose) or from_q (joint values), not both")
@@ -292,12 +298,12 @@ def _segments(rd, spec, names):
         rd.mapping(s, at, {"motion", "duration", "method"}, required=("motion",))
         motion = s["motion"]
         if motion not in MOTIONS:
-            rd.fail(f"{at}.motion", f"expected one of {', '.join(MOTIONS)}, got {motion!r}")
+            rd.fail(f"{at}.motion", f"expected one of {', '.join(MOTIONS)}, got {shown(motion)}")
         method = s.get("method", "quintic")
         if motion != "joint" and "method" in s:
-            rd.fail(f"{at}.method", f"applies to joint motions only, not to {motion!r}")
+            rd.fail(f"{at}.method", f"applies to joint motions only, not to {shown(motion)}")
         if method not in METHODS:
-            rd.fail(f"{at}.method", f"expected one of {', '.join(METHODS)}, got {method!r}")
+            rd.fail(f"{at}.method", f"expected one of {', '.join(METHODS)}, got {shown(method)}")
         duration = None if s.get("duration") is None else rd.number(s["duration"], f"{at}.duration", positive=True)
         out.append(Segment(motion, duration, method, _label(names, k, motion)))
     return tuple(out)
