@@ -61,3 +61,31 @@ def joints_text(indices) -> str:
     if idx == list(range(idx[0], idx[-1] + 1)):
         return f"joints {idx[0]}-{idx[-1]}"
     return "joints " + ", ".join(map(str, idx))
+
+
+def check_answer(x, residual, given, name: str, what: str, index) -> None:
+    """Never a status with an infinite answer: a :class:`NonFiniteError` naming the input that overflowed.
+
+    A finite but huge ``twist`` (or ``tau``, e.g. 1e308) can overflow in the
+    solve; the answer would be inf or NaN under a "unique" status.
+    """
+    if np.isfinite(x).all() and np.isfinite(residual).all():
+        return
+    from ..errors import NonFiniteError
+
+    at = "" if index is None else f" (configuration {index})"
+    size = float(np.max(np.abs(given))) if given.size else 0.0
+    raise NonFiniteError(f"{name}: the {what} overflow (not finite) for this {name}{at}, whose largest component is"
+                         f" {size:.3g}; scale it down (the problem is linear: the answer scales with it)")
+
+
+def overflow_checked(solver):
+    """Run ``solver`` without numpy's overflow warnings: its answers are checked with :func:`check_answer` instead."""
+    import functools
+
+    @functools.wraps(solver)
+    def run(*args, **kwargs):
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            return solver(*args, **kwargs)
+
+    return run

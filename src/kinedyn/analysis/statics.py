@@ -28,7 +28,7 @@ import numpy as np
 
 from .._validate import as_like
 from ..kinematics import jacobian
-from ._result import Result, num, vec
+from ._result import Result, check_answer, num, overflow_checked, vec
 from .rank import decompose_batch, sign_fixed
 from .rows import WRENCH_ROWS, describe_direction, row_labels, select_task, tidy_basis
 from .task import task_jacobian
@@ -177,6 +177,7 @@ class StaticsSolution(Result):
         return "\n".join(lines)
 
 
+@overflow_checked
 def solve_statics(robot, q, tau, link=None, point=None, rows=None, frame="base", tol=None):
     """Whether joint torques ``tau`` can hold the arm in equilibrium, and the wrench they hold.
 
@@ -220,6 +221,7 @@ def solve_statics(robot, q, tau, link=None, point=None, rows=None, frame="base",
         F = dec.U[:, :r] @ ((V[:, :r].T @ tk) / dec.s[:r])
         res = -t.copy()
         res[:kc] += task.J[i].T @ F
+        check_answer(F, res, t, "tau", "wrenches", i if task.batched else None)
         held = V[:, :r] @ (V[:, :r].T @ tk)
         off = float(np.linalg.norm(np.concatenate([tk - held, t[kc:]])))
         norm = float(np.linalg.norm(t))

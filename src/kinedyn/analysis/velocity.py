@@ -17,7 +17,7 @@ import numpy as np
 
 from .._validate import as_float_array, check_finite
 from ..errors import ArgumentError
-from ._result import Result, num, vec
+from ._result import Result, check_answer, num, overflow_checked, vec
 from .rank import decompose_batch, sign_fixed
 from .rows import TWIST_ROWS, describe_direction, select_task, tidy_basis
 from .task import generic_task, task_jacobian
@@ -180,6 +180,7 @@ def check_damping(damping) -> float:
     return lam
 
 
+@overflow_checked
 def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=None, weights=None,
                    frame="base", tol=None):
     """Joint rates that produce ``twist`` at ``q``, and whether there are none, one or infinitely many.
@@ -247,6 +248,7 @@ def solve_velocity(robot, q, twist, link=None, point=None, rows=None, damping=No
         status = "inconsistent" if not consistent else ("unique" if r == kc else "infinite")
         qd = np.zeros(n)
         qd[:kc] = x
+        check_answer(qd, J[i] @ x - t, t, "twist", "joint rates", i if task.batched else None)
         null = np.zeros((n, N_.shape[1]))
         null[:kc] = sign_fixed(N_)
         sol = VelocitySolution(status, qd, r, null, tidy_basis(dec.unreachable(), task.rows), J[i] @ x - t, t.copy(),
