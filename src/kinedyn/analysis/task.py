@@ -74,6 +74,10 @@ def task_jacobian(robot, q, link=None, point=None, frame="base", rows=None) -> T
 
 def sample_configurations(robot, count: int, seed: int = _SEED) -> np.ndarray:
     """``count`` seeded random configurations inside the joint limits (unlimited: [-pi, pi] or [-1, 1] m)."""
+    from .. import _budget
+
+    count = _budget.count(count, "starts", "starts", low=0)
+    _budget.memory(8.0 * count * robot.n, "starts", "the starting configurations")
     lo, hi = robot.qlim
     wide = np.array([np.pi if t == "R" else 1.0 for t in robot.joint_types])
     lo = np.where(np.isfinite(lo), lo, -wide)

@@ -22,6 +22,29 @@ LinkOpt = Annotated[Optional[str], typer.Option(
     "--link", help="Link index 0..n, a link name, or 'tool' (default).")]
 
 
+def count_option(value, option: str, kind: str, low: int = 1) -> int:
+    """An integer option within its budget (``kinedyn._budget.CAPS[kind]``), checked before any work or output."""
+    from .. import _budget
+
+    return _budget.count(value, option, kind, low)
+
+
+def time_option(value, option: str, allow_none: bool = False, low: float = 0.0, high: float = 1e9):
+    """A positive, finite time (s) within ``(low, high]``, checked before any work or output."""
+    if value is None and allow_none:
+        return None
+    if value is None or not (np.isfinite(value) and low < value <= high):
+        raise ArgumentError(f"{option}: expected a time in seconds in ({low:g}, {high:g}], got {value}")
+    return float(value)
+
+
+def finite_option(value, option: str, low: float = -np.inf, high: float = np.inf) -> float:
+    """A finite number option within ``[low, high]``."""
+    if value is None or not (np.isfinite(value) and low <= value <= high):
+        raise ArgumentError(f"{option}: expected a finite number in [{low:g}, {high:g}], got {value}")
+    return float(value)
+
+
 def say(message: str) -> None:
     """A progress note for the user, on stderr (stdout stays clean for --json)."""
     print(message, file=sys.stderr, flush=True)

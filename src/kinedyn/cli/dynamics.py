@@ -11,6 +11,7 @@ import typer
 from ..dynamics.lagrange import AUTO_SIMPLIFY_JOINTS
 from ..errors import ArgumentError
 from .app import app
+from .common import count_option, finite_option, time_option  # option checks before any work or output
 from .common import (BaseOpt, DegOpt, JsonOpt, RobotArg, TipOpt, console, fmt, load_robot, matrix_table,
                      parse_numbers, parse_q, print_json, say, to_radians)
 
@@ -183,6 +184,9 @@ def simulate(robot: RobotArg,
              kp: Annotated[float, typer.Option("--kp", help="Controller position gain.")] = 100.0,
              kd: Annotated[float, typer.Option("--kd", help="Controller velocity gain.")] = 20.0,
              samples: Annotated[int, typer.Option("--samples", help="Samples in the result.")] = 201,
+             max_evaluations: Annotated[Optional[int], typer.Option(
+                 "--max-evaluations", help="Budget of forward-dynamics evaluations (default 200000): the simulation"
+                                           " stops there, with exit code 1.")] = None,
              method: Annotated[str, typer.Option("--method", help="RK45, RK23, DOP853, Radau, BDF or LSODA.")]
              = "RK45",
              gravity: GravityOpt = None, no_friction: NoFrictionOpt = False,
@@ -192,11 +196,16 @@ def simulate(robot: RobotArg,
     """Simulate the arm (forward dynamics integrated in time) and report the motion and its energy."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from .. import _budget
     from ..dynamics import simulate as run
 
+    t = time_option(t, "--t", high=1e12)
+    samples = count_option(samples, "--samples", "samples", low=2)
+    if max_evaluations is not None:
+        max_evaluations = count_option(max_evaluations, "--max-evaluations", "evaluations")
+    kp, kd = finite_option(kp, "--kp", 0.0), finite_option(kd, "--kd", 0.0)
     r = load_robot(robot, tip, base)
-    if samples < 2:
-        raise ArgumentError(f"--samples: expected at least 2, got {samples}")
+    _budget.memory(8.0 * samples * (6 * r.n + 4), "--samples", "the samples")
     if out_file is not None and Path(out_file).suffix.lower() not in (".csv", ".npz"):
         raise ArgumentError(f"--out: expected a .csv or .npz file name, got {out_file!r}")
     qv = parse_q(r, q0, deg, "--q0")
@@ -211,12 +220,13 @@ def simulate(robot: RobotArg,
         task = bar.add_task("simulate", total=1.0)
         sim = run(r, qv, qdv, t, torque=torque, method=method, t_eval=np.linspace(0.0, t, samples),
                   friction=not no_friction, gravity=_gravity(gravity),
-                  progress=lambda f: bar.update(task, completed=f))
+                  progress=lambda f: bar.update(task, completed=f), max_evaluations=max_evaluations)
     if out_file is not None:
         (sim.to_npz if out_file.lower().endswith(".npz") else sim.to_csv)(out_file)
+    code = 0 if sim.success else 1
     if json_out:
         print_json(sim.to_dict())
-        return
+        return code
     out = console()
     drive = (f"controller {controller} to {fmt(targetv, 4)}" if law is not None
              else ("no torque" if tau is None else f"constant torque {fmt(torque, 4)}"))
@@ -227,6 +237,7 @@ def simulate(robot: RobotArg,
               " constant only without torque and friction)")
     if out_file is not None:
         out.print(f"  {len(sim.t)} samples written to {out_file}")
+    return code
 
 
 def _stderr_console():

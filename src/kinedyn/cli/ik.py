@@ -10,6 +10,7 @@ import typer
 from .. import spatial
 from ..errors import ArgumentError
 from .app import app
+from .common import count_option  # option checks before any work or output
 from .common import (BaseOpt, DegOpt, JsonOpt, RobotArg, TipOpt, console, fmt, load_robot, parse_numbers, parse_q,
                      print_json)
 
@@ -72,6 +73,8 @@ def ik(robot: RobotArg, pose: PoseOpt = None, T: TOpt = None, from_q: FromQOpt =
     """Inverse kinematics: joint values that put the tool at a pose (exit code 1 if there are none)."""
     from ..kinematics.ik import DEFAULT_TOL
 
+    max_iter = count_option(max_iter, "--max-iter", "iterations")
+    restarts = count_option(restarts, "--restarts", "restarts", low=0)
     r = load_robot(robot, tip, base)
     target = target_pose(r, pose, T, from_q, deg)
     if all_solutions:

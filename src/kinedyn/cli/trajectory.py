@@ -9,6 +9,7 @@ import typer
 
 from ..errors import ArgumentError
 from .app import app
+from .common import time_option  # option checks before any work or output
 from .common import (BaseOpt, DegOpt, JsonOpt, RobotArg, TipOpt, console, fmt, load_robot, parse_numbers, parse_q,
                      print_json, say)
 
@@ -74,14 +75,21 @@ def check(scenario: Annotated[str, typer.Argument(metavar="SCENARIO", help="A sc
     Exit code 0 when the motion is safe or only touches, 1 when something
     penetrates, a limit is exceeded, or a straight line cannot be followed.
     """
+    from .. import _budget
     from .._kernels import set_compile_notifier
     from ..trajectory.scenario import check_scenario, read_scenario
 
+    dt = time_option(dt, "--dt", allow_none=True)
     set_compile_notifier(say)
     sc = read_scenario(scenario)
-    if dt is not None and not dt > 0:
-        raise ArgumentError(f"--dt: expected a positive time step in seconds, got {dt}")
-    result = check_scenario(sc, dt)
+    if dt is not None:  # the motion's length is only known once planned: a first bound from the segment times
+        known = sum(s.duration or 0.0 for s in sc.segments)
+        _budget.samples(known, dt, "--dt")
+    try:
+        result = check_scenario(sc, dt)
+    except ArgumentError as err:  # the budget of samples, found once the motion is planned: name the option
+        text = str(err)
+        raise ArgumentError("--" + text if text.startswith("dt:") else text) from None
     if plot is not None and result.report is not None:
         from ..viz.trajectory_plots import plot_interference
 
@@ -123,8 +131,11 @@ def trajectory(robot: RobotArg,
                torque: Annotated[bool, typer.Option("--torque", help="Add inverse-dynamics torques (rnea).")] = False,
                deg: DegOpt = False, tip: TipOpt = None, base: BaseOpt = None, json_out: JsonOpt = False):
     """A joint trajectory through --via points: sampled as CSV, plotted, and its peaks against the limits."""
+    from .. import _budget
     from ..trajectory import joint
 
+    dt = time_option(dt, "--dt")
+    duration = time_option(duration, "--duration", allow_none=True)
     r = load_robot(robot, tip, base)
     Q = _parse_via(r, via, deg)
     t = None if times is None else parse_numbers(times, "--times", len(Q))
@@ -136,6 +147,7 @@ def trajectory(robot: RobotArg,
     if torque and not r.has_dynamics:
         raise ArgumentError(f"--torque: {r.name} has no link masses, so no inverse dynamics")
     traj = joint(Q, times=t, method=method, robot=r, qdd_max=amax, duration=duration)
+    _budget.samples(traj.duration, dt, "--dt")
     if out is not None:
         if out == "-":
             data, header = traj.to_array(dt, r, torque)

@@ -11,6 +11,7 @@ from ..errors import ArgumentError
 from . import parallel as _parallel
 from .app import app
 from .parallel import PoseOpt, QaOpt
+from .common import count_option  # option checks before any work or output
 from .common import (BaseOpt, DegOpt, JsonOpt, LinkOpt, QOpt, RobotArg, TipOpt, console, fmt, load_robot,
                      parse_link, parse_numbers, parse_q, print_json)
 
@@ -130,6 +131,7 @@ def singularity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False, rows: Rows
     from ..analysis import singularity as report_of
     from ..analysis.task import sample_configurations
 
+    find = count_option(find, "--find", "starts", low=0)
     r = load_robot(robot, tip, base)
     qv = parse_q(r, q, deg)
     k = parse_link(r, link)
@@ -137,8 +139,6 @@ def singularity(robot: RobotArg, q: QOpt = None, deg: DegOpt = False, rows: Rows
     rep = report_of(r, qv, k, rows, pt)
     search = None
     if find:
-        if find < 0:
-            raise ArgumentError(f"--find: expected a number of starts >= 0, got {find}")
         starts = sample_configurations(r, find, seed)
         if q is not None:
             starts = np.vstack([qv, starts])

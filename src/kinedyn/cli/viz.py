@@ -11,6 +11,7 @@ import typer
 
 from ..errors import ArgumentError
 from .app import app
+from .common import count_option, time_option  # option checks before any work or output
 from .common import (BaseOpt, DegOpt, JsonOpt, QOpt, RobotArg, TipOpt, console, fmt, load_robot, parse_q,
                      print_json)
 
@@ -87,14 +88,17 @@ def workspace(robot: RobotArg,
     _headless()
     from ..viz import plot_workspace
 
-    if samples is not None and samples < 1:
-        raise ArgumentError(f"--samples: expected a positive number of configurations, got {samples}")
+    if samples is not None:
+        samples = count_option(samples, "--samples", "samples")
     if slice_ is not None:
         from ..viz.workspace import parse_slice
 
         parse_slice(slice_)  # bad input fails before the sampling starts
     r = load_robot(robot, tip, base)
     total = samples if samples is not None else (100_000 if slice_ else 20_000)
+    from .. import _budget
+
+    _budget.memory(8.0 * total * (16 * (r.n + 2) + 2 * r.n + 8), "--samples", "the sampled configurations")
     bar, progress = _progress_bar(total, "sampling configurations")
     with bar:
         w = plot_workspace(r, out, samples=total, color=color, slice=slice_, band=band, seed=seed,
@@ -158,14 +162,14 @@ def animate(robot: RobotArg,
 
     if (via is None) == (traj is None):
         raise ArgumentError("animate: give exactly one of --via (waypoints) and --traj (a CSV of samples)")
+    fps = time_option(fps, "--fps", high=1000.0)
+    duration = time_option(duration, "--duration", allow_none=True, high=1e6)
     r = load_robot(robot, tip, base)
     if via is not None:
         from ..trajectory import joint
         from .trajectory import _parse_via
 
         Q = _parse_via(r, via, deg)
-        if duration is not None and not duration > 0:
-            raise ArgumentError(f"--duration: expected a positive number of seconds, got {duration}")
         times = np.linspace(0.0, duration if duration is not None else float(len(Q) - 1), len(Q))
         motion = joint(Q, times=times, method=method)
     else:

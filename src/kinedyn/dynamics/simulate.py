@@ -151,7 +151,7 @@ def _wrench_law(robot, f_ext):
 
 def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rtol=1e-8, atol=1e-10,
              t_eval=None, friction=True, gravity=None, torque_t=None, max_step=np.inf, coulomb_smoothing=1e-2,
-             progress=None) -> SimulationResult:
+             progress=None, max_evaluations=None) -> SimulationResult:
     """Simulate the arm from ``(q0, qd0)`` under the joint torques ``torque``.
 
     Integrates ``M(q) qdd + C qd + G + tau_friction - Jbar^T F_ext = tau`` with
@@ -193,6 +193,11 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
         Times of the torque samples.
     progress : callable, optional
         Called as ``progress(fraction)`` as the integration advances (0..1).
+    max_evaluations : int, optional
+        Budget of forward-dynamics evaluations (default ``kinedyn._budget.CAPS["evaluations"]``
+        = 200 000; a 10 s simulation of a six-joint arm needs a few 10 000). A stiff system (PD gains of 1e12 with an explicit method) or a huge
+        ``t_span`` would need more: the integration stops there and the result has
+        ``success=False`` and a ``message`` saying why, with the samples reached so far.
 
     Returns
     -------
@@ -213,7 +218,11 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
     """
     from scipy.integrate import solve_ivp
 
+    from .. import _budget
+
     as_choice(method, "method", METHODS)
+    budget = _budget.count(_budget.CAPS["evaluations"] if max_evaluations is None else max_evaluations,
+                           "max_evaluations", "evaluations")
     Q0, batched = as_q(robot, q0, "q0")
     QD0, b2 = as_batch(qd0, "qd0", (robot.n,))
     if batched or b2:
@@ -222,8 +231,11 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
     t0, t1 = (0.0, float(span[0])) if span.size == 1 else (float(span[0]), float(span[-1]))
     if span.size > 2 or not t1 > t0:
         raise ArgumentError(f"t_span: expected an end time > 0 or (t0, t1) with t1 > t0, got {t_span!r}")
+    if t_eval is not None and np.ndim(t_eval) == 1:
+        _budget.count(len(t_eval), "t_eval", "samples", low=0)
     samples = (np.linspace(t0, t1, DEFAULT_SAMPLES) if t_eval is None
                else as_array(t_eval, "t_eval", (None,)))
+    _budget.memory(8.0 * len(samples) * (6 * robot.n + 4), "t_eval", "the samples")
     if np.any(samples < t0) or np.any(samples > t1) or np.any(np.diff(samples) < 0):
         raise ArgumentError(f"t_eval: expected increasing times within [{t0}, {t1}]")
     rtol, atol = nonnegative(rtol, "rtol", positive=True), nonnegative(atol, "atol")
@@ -261,7 +273,12 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
             raise ShapeError(f"torque: the torque law returned shape {tau.shape}, expected ({n},)")
         return tau
 
+    calls, spent = [0], [None]   # evaluations so far; the time at which the budget ran out
+
     def rhs(t, x):
+        calls[0] += 1
+        if calls[0] >= budget and spent[0] is None:
+            spent[0] = float(t)
         q, qd = x[:n], x[n:]
         tau = tau_at(t, q, qd)
         F = None if wrench is None else np.ascontiguousarray(wrench(t, q, qd), dtype=float)
@@ -271,8 +288,20 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
             progress(min(1.0, (t - t0) / (t1 - t0)))
         return np.concatenate([qd, qdd])
 
-    sol = solve_ivp(rhs, (t0, t1), np.concatenate([Q0[0], QD0[0]]), method=method, t_eval=samples, rtol=rtol,
-                    atol=atol, max_step=max_step)
+    def over_budget(t, x):  # a terminal event: positive until the budget ran out at spent, then spent - t
+        return 1.0 if spent[0] is None else spent[0] - t
+
+    over_budget.terminal = True
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # a blow-up is reported, not warned
+        sol = solve_ivp(rhs, (t0, t1), np.concatenate([Q0[0], QD0[0]]), method=method, t_eval=samples,
+                        rtol=rtol, atol=atol, max_step=max_step, events=over_budget)
+    success, message = bool(sol.success), str(sol.message)
+    if sol.status == 1:
+        reached_t = float(sol.t_events[0][0]) if len(sol.t_events[0]) else float(reached[0])
+        success = False
+        message = (f"stopped at t = {reached_t:.6g} s of {t1:.6g} s: the budget of {budget} forward-dynamics"
+                   " evaluations was used up (a stiff system, e.g. very high gains, needs an implicit method such as"
+                   " method='Radau'; or simulate a shorter time; or raise max_evaluations)")
     if progress is not None:
         progress(1.0)
     X = np.asarray(sol.y, dtype=float).reshape(2 * n, -1).T   # a list, not an array, when no sample was reached
@@ -291,4 +320,4 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
         tau = qdd = np.zeros((0, n))
         energy = kinetic = np.zeros(0)
     return SimulationResult(robot=robot.name, t=t, q=q, qd=qd, qdd=qdd, tau=tau, energy=energy, kinetic=kinetic,
-                            success=bool(sol.success), message=str(sol.message), method=method, nfev=int(sol.nfev))
+                            success=success, message=message, method=method, nfev=int(sol.nfev))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _budget
 from .._kernels import Lazy
 from .._validate import as_int, as_q, as_transform_batch
 from ..errors import ArgumentError, ShapeError
@@ -117,6 +118,7 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
     status = -1
     # numba would silently truncate a float max_iter / restarts / seed: only plain ints take the fast path
     if type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int) \
+            and max_iter <= _budget.CAPS["iterations"] and restarts <= _budget.CAPS["restarts"] \
             and (warm_start is False or warm_start is True):
         try:
             status = K.solve(robot._kin, T, s.q0 if q0 is None else q0, lim, w, tol_p, tol_r, max_iter, restarts,
@@ -131,8 +133,8 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
 def _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, lim, seed, warm_start):
     """The slow path: validate every argument, then solve one target or a batch."""
     Ts, batched = as_transform_batch(T, "T")
-    max_iter = as_int(max_iter, "max_iter", 1)
-    restarts = as_int(restarts, "restarts", 0)
+    max_iter = _budget.count(as_int(max_iter, "max_iter", 1), "max_iter", "iterations")
+    restarts = _budget.count(as_int(restarts, "restarts", 0), "restarts", "restarts", low=0)
     seed = 0 if seed is None else as_int(seed, "seed", 0, 2 ** 63 - 1)
     if not isinstance(warm_start, (bool, np.bool_)):
         raise ArgumentError(f"warm_start: expected True or False, got {warm_start!r}")

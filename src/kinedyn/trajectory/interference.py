@@ -7,7 +7,10 @@ table, and the velocity of that point to tell whether, touching, it will go
 in. Here, for every attached point and link capsule of the scene against
 every obstacle:
 
-1. sample the trajectory every ``dt``: ``q, q̇, q̈``; positions by forward
+1. sample the trajectory at every piece boundary (so at every waypoint) and
+   inside each segment between waypoints every ``dt`` at most, and at least
+   :data:`SAMPLES_PER_SEGMENT` times whatever ``dt`` is (a coarse ``dt`` can
+   then not step over a short segment's penetration): ``q, q̇, q̈``; positions by forward
    kinematics, velocities ``v = J_p(q) q̇`` from the point Jacobian; the
    signed distance ``d`` and its rate ``ḋ = n · v`` (``n`` the obstacle's
    outward normal at the nearest surface point);
@@ -35,6 +38,38 @@ from .report import VERDICTS, ContactEvent, InterferenceReport, InterferenceSamp
 from .scene import Plane, Scene, segment_distance
 
 __all__ = ["check_interference", "InterferenceReport", "ContactEvent", "LimitViolation", "VERDICTS"]
+
+
+#: Fewest samples inside each segment between two waypoints, whatever ``dt`` is.
+SAMPLES_PER_SEGMENT = 32
+
+
+def sample_times(trajectory, dt: float) -> np.ndarray:
+    """The sample times of the check: every piece boundary, and each segment split every ``dt`` (at least 32 ways).
+
+    >>> from kinedyn.trajectory import joint
+    >>> t = sample_times(joint([[0.0], [1.0], [0.0]], times=[0.0, 1.0, 1.5]), dt=10.0)
+    >>> len(t), float(t[32]), float(t[-1])            # 32 steps in each segment, 1 s and 0.5 s long
+    (65, 1.0, 1.5)
+    """
+    from .. import _budget
+
+    if isinstance(dt, bool) or not (isinstance(dt, (int, float, np.floating)) and np.isfinite(dt) and dt > 0):
+        raise ArgumentError(f"dt: expected a positive time step in seconds, got {dt!r}")
+    times = np.asarray(trajectory.times, dtype=float)
+    h = np.diff(times)
+    with np.errstate(over="ignore"):
+        steps = np.maximum(SAMPLES_PER_SEGMENT, np.ceil(h / dt - 1e-9))
+    total = float(steps.sum()) + len(trajectory.breaks)
+    if not total <= _budget.CAPS["samples"]:
+        raise ArgumentError(f"dt: {trajectory.duration:.6g} s every {dt:.6g} s is {total:.3g} samples, over the cap of"
+                            f" {_budget.CAPS['samples']} samples")
+    _budget.memory(8.0 * total * (3 * trajectory.n + 8), "dt", "the samples")
+    parts = [np.linspace(a, b, int(k) + 1)[:-1] for a, b, k in zip(times[:-1], times[1:], steps)]
+    t = np.unique(np.concatenate(parts + [np.asarray(trajectory.breaks, dtype=float), times[-1:]]))
+    keep = np.concatenate([np.diff(t) > 1e-12 * max(1.0, abs(t[-1])), [True]])
+    keep[0] = True
+    return t[keep]
 
 
 # -- geometry along the motion --------------------------------------------------------------
@@ -196,8 +231,10 @@ def check_interference(robot, trajectory, scene, dt: float = 0.01, contact_tol: 
     scene : Scene
         Obstacles, attached points and link capsules.
     dt : float
-        Sampling interval, s ("fairly close intervals"); contacts between samples are found
-        from the point velocities (see the module docstring).
+        Largest sampling interval, s ("fairly close intervals"); every waypoint is a sample and
+        each segment gets at least :data:`SAMPLES_PER_SEGMENT` samples, so a coarse ``dt``
+        cannot miss a short segment; contacts between samples are found from the point
+        velocities (see the module docstring).
     contact_tol : float
         Distances within this (m) count as touching; deeper is penetrating.
     time_tol : float
@@ -229,7 +266,7 @@ def check_interference(robot, trajectory, scene, dt: float = 0.01, contact_tol: 
     for name, value in (("contact_tol", contact_tol), ("time_tol", time_tol)):
         if not (isinstance(value, (int, float)) and np.isfinite(value) and value > 0):
             raise ArgumentError(f"{name}: expected a positive number, got {value!r}")
-    t = trajectory.sample_times(dt)
+    t = sample_times(trajectory, dt)
     Q, QD, QDD = trajectory.sample(t)
     labels = trajectory.labels
 

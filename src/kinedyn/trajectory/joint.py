@@ -117,6 +117,7 @@ def joint(waypoints, times=None, method="quintic", robot=None, qd_max=None, qdd_
             raise ArgumentError(f"times: expected strictly increasing times, got {t.tolist()}")
         if duration is not None:
             raise ArgumentError("duration: give either times or duration, not both")
+        _check_segments(t, "times")
         return _build(method, Q, t, V, A, vmax, amax, blend, labels)
     if method == "trapezoidal":
         h = np.array([_lspb_time(np.abs(Q[k + 1] - Q[k]), vmax, amax, blend) for k in range(m - 1)])
@@ -126,7 +127,26 @@ def joint(waypoints, times=None, method="quintic", robot=None, qd_max=None, qdd_
         if not (isinstance(duration, (int, float, np.floating)) and np.isfinite(duration) and duration > 0):
             raise ArgumentError(f"duration: expected a positive number of seconds, got {duration!r}")
         h = h * (duration / h.sum())
-    return _build(method, Q, np.concatenate([[0.0], np.cumsum(h)]), V, A, vmax, amax, blend, labels)
+    t = np.concatenate([[0.0], np.cumsum(h)])
+    _check_segments(t, "duration" if duration is not None else "waypoints")
+    return _build(method, Q, t, V, A, vmax, amax, blend, labels)
+
+
+#: Shortest segment, s: shorter ones would overflow the polynomial coefficients (d / T^5) long before 1e-300 s.
+MIN_SEGMENT = 1e-9
+#: Longest motion, s (about 30 years): longer ones overflow the polynomial powers (T^5).
+MAX_DURATION = 1e9
+
+
+def _check_segments(t, name: str) -> None:
+    h = np.diff(t)
+    if not np.isfinite(t).all() or h.min() < MIN_SEGMENT:
+        k = int(np.argmin(h))
+        raise ArgumentError(f"{name}: segment {k + 1} would last {h[k]:.3g} s; segments must last at least"
+                            f" {MIN_SEGMENT:g} s")
+    if t[-1] - t[0] > MAX_DURATION or np.abs(t).max() > 1e3 * MAX_DURATION:
+        raise ArgumentError(f"{name}: the motion would last {t[-1] - t[0]:.3g} s (from t = {t[0]:.3g} s); at most"
+                            f" {MAX_DURATION:g} s, within |t| <= {1e3 * MAX_DURATION:g} s")
 
 
 # -- input ----------------------------------------------------------------------------------

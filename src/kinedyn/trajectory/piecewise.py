@@ -166,9 +166,12 @@ class JointTrajectory:
 
     def sample_times(self, dt: float) -> np.ndarray:
         """Times from start to end every ``dt`` seconds, the end included."""
-        if not (isinstance(dt, (int, float, np.floating)) and np.isfinite(dt) and dt > 0):
+        from .. import _budget
+
+        if isinstance(dt, bool) or not (isinstance(dt, (int, float, np.floating)) and np.isfinite(dt) and dt > 0):
             raise ArgumentError(f"dt: expected a positive time step in seconds, got {dt!r}")
-        count = int(np.ceil(self.duration / dt - 1e-9))
+        count = _budget.samples(self.duration, dt, "dt") - 1
+        _budget.memory(8.0 * (count + 1) * (3 * self.n + 2), "dt", "the samples")
         return np.minimum(self.start + dt * np.arange(count + 1), self.end)
 
     def shifted(self, offset: float) -> "JointTrajectory":
