@@ -19,7 +19,20 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_text_atomic", "new_file_mode"]
+__all__ = ["atomic_path", "write_text_atomic", "new_file_mode", "remove_pending"]
+
+#: Temporary files being written right now (removed by :func:`remove_pending` if a signal ends the program).
+_PENDING: set = set()
+
+
+def remove_pending() -> None:
+    """Remove every temporary file of a write still under way (the CLI calls this on SIGINT / SIGTERM)."""
+    for tmp in list(_PENDING):
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        _PENDING.discard(tmp)
 
 
 def new_file_mode(path: Path) -> int:
@@ -42,8 +55,9 @@ def atomic_path(path):
     path = Path(path)
     directory = path.parent if str(path.parent) else Path(".")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=directory)
-    os.close(fd)
+    _PENDING.add(tmp)
     try:
+        os.close(fd)
         yield tmp
         os.chmod(tmp, new_file_mode(path))
         os.replace(tmp, path)
@@ -51,6 +65,8 @@ def atomic_path(path):
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+    finally:
+        _PENDING.discard(tmp)
 
 
 def write_text_atomic(path, text: str) -> Path:
