@@ -7,6 +7,9 @@ Exits are tidy:
   the same error also goes to stdout as ``{"error": {"type": ..., "message": ...}}``;
 * warnings raised along the way (numpy's RuntimeWarnings included) are held
   back and printed only if the command succeeds, never before an error;
+* ``--allow-xacro``, accepted by every command that loads a ROBOT, lets a
+  ``.xacro`` file be expanded (it runs the file's code; see
+  :mod:`kinedyn.model.xacro_sandbox`); without it a ``.xacro`` ROBOT is refused;
 * SIGINT (Ctrl-C) and SIGTERM print ``kinedyn: interrupted`` and exit with
   130 and 143; temporary files of half-written outputs are removed (the
   target file is left as it was), whatever the library was doing when the
@@ -38,7 +41,12 @@ def _one_line(text: str) -> str:
 
 def main(argv=None) -> int:
     """Run the command line; returns (and, as a script, exits with) the exit code."""
+    from .common import ALLOW_XACRO
+
     args = list(sys.argv[1:] if argv is None else argv)
+    end = args.index("--") if "--" in args else len(args)
+    ALLOW_XACRO["on"] = "--allow-xacro" in args[:end]
+    args = [a for a in args[:end] if a != "--allow-xacro"] + args[end:]
     state = {"signal": None}
 
     def on_signal(signum, frame):

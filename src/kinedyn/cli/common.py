@@ -11,7 +11,9 @@ import typer
 
 from ..errors import ArgumentError
 
-RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Built-in robot name, or a .yaml / .urdf file.")]
+RobotArg = Annotated[str, typer.Argument(
+    metavar="ROBOT", help="Built-in robot name, or a .yaml / .urdf file (a .xacro file only with --allow-xacro,"
+                          " which runs the file's code).")]
 TipOpt = Annotated[Optional[str], typer.Option("--tip", help="URDF: the link that ends the chain.")]
 BaseOpt = Annotated[Optional[str], typer.Option("--base", help="URDF: the link that starts the chain.")]
 QOpt = Annotated[Optional[str], typer.Option(
@@ -50,13 +52,20 @@ def say(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
+#: Whether ``--allow-xacro`` was given to the running command (taken out of the arguments by ``cli.main``).
+ALLOW_XACRO = {"on": False}
+
+
 def load_robot(name: str, tip=None, base=None):
-    """The robot named on the command line; compiling kernels is announced on stderr."""
+    """The robot named on the command line; compiling kernels is announced on stderr.
+
+    A ``.xacro`` file is expanded only with ``--allow-xacro`` (it runs the file's code).
+    """
     import kinedyn as kd
     from .._kernels import set_compile_notifier
 
     set_compile_notifier(say)
-    return kd.load(name, tip=tip, base=base)
+    return kd.load(name, tip=tip, base=base, allow_xacro=ALLOW_XACRO["on"])
 
 
 def parse_numbers(text: str, option: str, count: int | None = None) -> np.ndarray:

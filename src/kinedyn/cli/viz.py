@@ -116,11 +116,18 @@ def workspace(robot: RobotArg,
 
 def read_trajectory_csv(path, robot):
     """A ``t``/``q`` table from a CSV written by ``kinedyn trajectory --out`` or a simulation (header line first)."""
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = list(csv.reader(fh))
-    except OSError as err:
-        raise ArgumentError(f"--traj: cannot read {path}: {err.strerror or err}") from None
+    import io
+
+    from ..errors import ModelError
+    from ..model import reader
+
+    try:  # the hardened reader: a regular file within the size limit, UTF-8
+        text = reader.read_text(path, "trajectory CSV")
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except ModelError as err:
+        raise ArgumentError(f"--traj: {err}") from None
+    except csv.Error as err:
+        raise ArgumentError(f"--traj: {path}: not valid CSV: {err}") from None
     rows = [r for r in rows if r and any(c.strip() for c in r)]
     if len(rows) < 3:
         raise ArgumentError(f"--traj: {path}: expected a header line and at least two rows of samples")
