@@ -35,7 +35,7 @@ def is_mechanism(name) -> bool:
     """
     if isinstance(name, Mechanism):
         return True
-    if not isinstance(name, (str, Path)):
+    if not isinstance(name, (str, Path)) or "\x00" in str(name):
         return False
     return str(name) in mechanisms() or mechanism_file.is_mechanism_file(name)
 
@@ -58,8 +58,10 @@ def load_mechanism(name) -> Mechanism:
         return name
     if not isinstance(name, (str, Path)):
         raise ModelNotFoundError(f"mechanism: expected a built-in name or a file path, got {type(name).__name__}")
+    from ..model import reader
+
+    path = reader.check_path(name, "mechanism")
     text = str(name)
-    path = Path(text)
     if path.suffix.lower() not in (".yaml", ".yml"):
         if text in mechanisms():
             return _builtin(text)
