@@ -94,8 +94,10 @@ def outcome(target: str, *args, **kwargs):
 
 def run_cli(args, cwd=None):
     """``kinedyn ARGS`` in this process: ``(exit code, stdout, stderr)``."""
+    from kinedyn._kernels import set_compile_notifier
     from kinedyn.cli import main
 
+    set_compile_notifier(None)  # as in a new process: a command sets it where it wants compile notes
     out, err = io.StringIO(), io.StringIO()
     here = os.getcwd()
     try:
@@ -149,3 +151,10 @@ def check_dt(path, dt):
     res = check_scenario(read_scenario(path), dt)
     deep = [e.depth for e in res.report.events if e.kind == "penetrating"]
     return res.verdict, 1e3 * max(deep, default=0.0)
+
+
+def on_robot(robot: str, target: str, *args, **kwargs):
+    """``target(kd.load(robot), *args, **kwargs)``."""
+    import kinedyn as kd
+
+    return run_target(target, (kd.load(robot), *args), kwargs)

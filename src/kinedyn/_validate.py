@@ -24,6 +24,8 @@ def as_float_array(x, name: str) -> np.ndarray:
         raise ArgumentError(f"{name}: expected an array of numbers, got {type(x).__name__}")
     try:
         arr = np.asarray(x, dtype=np.float64)
+    except OverflowError:  # a Python int beyond float range (10**400)
+        raise ArgumentError(f"{name}: holds an integer too large for a float") from None
     except (TypeError, ValueError) as err:
         raise ArgumentError(f"{name}: expected an array of numbers, got {type(x).__name__}"
                             f" that is not numeric or not rectangular ({err})") from None

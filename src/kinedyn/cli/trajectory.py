@@ -80,11 +80,11 @@ def check(scenario: Annotated[str, typer.Argument(metavar="SCENARIO", help="A sc
     from ..trajectory.scenario import check_scenario, read_scenario
 
     dt = time_option(dt, "--dt", allow_none=True)
-    set_compile_notifier(say)
     sc = read_scenario(scenario)
     if dt is not None:  # the motion's length is only known once planned: a first bound from the segment times
         known = sum(s.duration or 0.0 for s in sc.segments)
         _budget.samples(known, dt, "--dt")
+    set_compile_notifier(say)  # after every check of the options: nothing is printed before an option error
     try:
         result = check_scenario(sc, dt)
     except ArgumentError as err:  # the budget of samples, found once the motion is planned: name the option
