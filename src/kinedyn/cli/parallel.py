@@ -204,6 +204,11 @@ def _parse_scan(text: str, mech):
         grid[key] = np.linspace(lo, hi, count)
     if not grid:
         raise ArgumentError("--scan: expected name=start:stop:count items")
+    from .. import _budget
+
+    points = int(np.prod([len(v) for v in grid.values()], dtype=float))
+    if points > _budget.CAPS["starts"]:
+        raise ArgumentError(f"--scan: {points} grid points, over the cap of {_budget.CAPS['starts']} (one solve each)")
     over = "pose" if all(k in mech.coordinate_names for k in grid) else "actuated"
     return grid, over
 

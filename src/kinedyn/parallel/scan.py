@@ -173,6 +173,9 @@ def scan_singularities(mech, grid, at=None, over="pose", q0=None, near=0.02, tol
         raise ArgumentError(f"grid: unknown coordinates {unknown}; expected some of {', '.join(names_all)}")
     names = tuple(grid)
     axes = tuple(as_array(np.atleast_1d(grid[k]), f"grid[{k!r}]", (None,)) for k in names)
+    from .. import _budget
+
+    _budget.count(int(np.prod([len(a) for a in axes], dtype=float)), "grid", "starts")  # one solve per point
     qstart = _start(mech, q0)
     if at is None:
         base = mech.coordinates(platform_pose(mech, qstart)) if over == "pose" else qstart[list(mech.actuated)]
