@@ -57,8 +57,10 @@ def test_iteration_restart_and_start_counts_are_capped(box):
     """max_iter 1e23 (OverflowError before), restarts and starts over their caps: named ArgumentErrors."""
     named(box.outcome("hostile:on_robot", "puma560", "kinedyn.kinematics:ik", np.eye(4), max_iter=10**23),
           "max_iter: 100000000000000000000000 is over the cap of 1000000 iterations")
-    named(box.outcome("hostile:on_robot", "puma560", "kinedyn.kinematics:ik", np.eye(4), restarts=10**9), "restarts", "cap")
-    named(box.outcome("hostile:on_robot", "puma560", "kinedyn.analysis:find_singularities", starts=10**8), "starts: 100000000 is over")
+    named(box.outcome("hostile:on_robot", "puma560", "kinedyn.kinematics:ik", np.eye(4), restarts=10**9),
+          "restarts", "cap")
+    named(box.outcome("hostile:on_robot", "puma560", "kinedyn.analysis:find_singularities", starts=10**8),
+          "starts: 100000000 is over")
 
 
 def test_simulate_ends_with_a_reason_when_its_budget_is_spent(box):
@@ -143,9 +145,13 @@ BASE = robot_file.to_mapping(kd.load("planar2r"))
 LEAVES = st.one_of(st.none(), st.booleans(), st.integers(min_value=-10**30, max_value=10**30),
                    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=8),
                    st.lists(st.floats(width=64), max_size=4))
-VALUES = st.recursive(LEAVES, lambda inner: st.one_of(st.lists(inner, max_size=4),
-                                                      st.dictionaries(st.text(max_size=6), inner, max_size=4)),
-                      max_leaves=12)
+
+
+def _nested(inner):
+    return st.one_of(st.lists(inner, max_size=4), st.dictionaries(st.text(max_size=6), inner, max_size=4))
+
+
+VALUES = st.recursive(LEAVES, _nested, max_leaves=12)
 
 
 def _paths(data, prefix=()):

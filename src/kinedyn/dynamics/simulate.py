@@ -195,9 +195,10 @@ def simulate(robot, q0, qd0, t_span, torque=None, f_ext=None, method="RK45", rto
         Called as ``progress(fraction)`` as the integration advances (0..1).
     max_evaluations : int, optional
         Budget of forward-dynamics evaluations (default ``kinedyn._budget.CAPS["evaluations"]``
-        = 200 000; a 10 s simulation of a six-joint arm needs a few 10 000). A stiff system (PD gains of 1e12 with an explicit method) or a huge
-        ``t_span`` would need more: the integration stops there and the result has
-        ``success=False`` and a ``message`` saying why, with the samples reached so far.
+        = 200 000; a 10 s simulation of a six-joint arm needs a few 10 000). A stiff system
+        (PD gains of 1e12 with an explicit method) or a huge ``t_span`` would need more: the
+        integration stops there and the result has ``success=False`` and a ``message`` saying
+        why, with the samples reached so far.
 
     Returns
     -------

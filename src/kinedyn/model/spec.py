@@ -30,7 +30,7 @@ JOINT_KEYS = {"name", "type", "qlim", "qd_max", "tau_max", "link", "motor", "fri
 
 
 def number(value, where: str, angle: bool = False, allow_inf: bool = False) -> float:
-    """A finite float (``±inf`` too with ``allow_inf``; never NaN) from a number or, for angles, ``"pi/2"``, ``"-90deg"``.
+    """A finite float (``±inf`` with ``allow_inf``; never NaN) from a number, or an angle such as ``"pi/2"``.
 
     >>> number("-pi/2", "alpha", angle=True) == -math.pi / 2
     True
@@ -150,7 +150,7 @@ def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Join
     if not isinstance(spec, dict):
         raise ModelError(f"{where}: joint {index + 1}: expected a mapping of fields, got {shown(spec)}")
     name = text_field(spec.get("name", f"q{index + 1}"), f"{where}: joint {index + 1}: name")
-    at = f"{where}: joint {index + 1} ({name})"
+    at = f"{where}: joint {index + 1} ({name if len(name) <= 60 else name[:57] + '...'})"
     unknown = set(spec) - JOINT_KEYS
     if unknown:
         raise ModelError(f"{at}: unknown fields {key_names(unknown)}")
@@ -163,7 +163,8 @@ def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Join
     if convention in ("standard", "modified"):
         misplaced = {"origin", "axis", "offset", "frame"} & set(spec)
         if misplaced:
-            raise ModelError(f"{at}: fields {sorted(misplaced)} belong to convention 'general', not {shown(convention)}")
+            raise ModelError(f"{at}: fields {sorted(misplaced)} belong to convention 'general',"
+                             f" not {shown(convention)}")
         a, alpha, d, theta = (number(spec.get(k, 0.0), f"{at}: {k}", angle=k in ("alpha", "theta"))
                               for k in DH_KEYS)
         for key, value in (("a", a), ("d", d)):

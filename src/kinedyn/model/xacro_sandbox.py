@@ -60,11 +60,10 @@ def refusal_inside(path, where: str) -> ModelError:
 def expand(path) -> bytes:
     """The URDF that ``path`` (a .xacro file) expands to, expanded with the limits of the module docstring."""
     path = reader.check_path(path, "xacro file")
-    data = reader.read_bytes(path, "xacro file")   # regular file, size cap: before any child is started
-    del data
-    try:
-        import xacro  # noqa: F401  (only to give the install hint here rather than in the child)
-    except ImportError:
+    reader.read_bytes(path, "xacro file")   # a regular file within the size cap, before any child is started
+    import importlib.util
+
+    if importlib.util.find_spec("xacro") is None:  # the install hint here rather than an error in the child
         raise ModelError(f"{path}: reading .xacro files needs the xacro package: install it with"
                          f" `pip install xacro` (or expand the file yourself: `xacro {path.name} > robot.urdf`)"
                          ) from None
@@ -80,6 +79,8 @@ def expand(path) -> bytes:
                                   stderr=subprocess.PIPE, timeout=TIMEOUT + 5)
         except subprocess.TimeoutExpired:
             raise ModelError(f"{path}: xacro did not finish within {TIMEOUT} s (the expansion was stopped)") from None
+        except OSError as err:
+            raise ModelError(f"{path}: cannot start the xacro expansion: {err.strerror or err}") from None
         if proc.returncode != 0:
             why = " ".join(proc.stderr.decode("utf-8", "replace").split())[-400:]
             if proc.returncode < 0 or not why:

@@ -62,7 +62,8 @@ def _chain(value, where: str, shared: dict, directory: Path | None, default_name
         except KinedynError as err:
             raise ModelError(f"{where}: {err}") from None
     names = sorted(shared) + _robots.models()
-    raise ModelError(f"{where}: no robot {reader.shown(value)} in 'robots', among the built-in robots ({', '.join(names)})"
+    raise ModelError(f"{where}: no robot {reader.shown(value)} in 'robots', among the built-in robots"
+                     f" ({', '.join(names)})"
                      " or as a .yaml/.urdf file")
 
 
@@ -91,7 +92,8 @@ def _config(mech: Mechanism, key: str, value, where: str, resolved: dict) -> np.
                          " 'pose' (solved by inverse kinematics) or 'qa' (forward kinematics), and optionally 'near'")
     unknown = set(value) - CONFIG_KEYS
     if unknown:
-        raise ModelError(f"{where}: configs.{key}: unknown keys {reader.key_names(unknown)}; expected pose or qa, and near")
+        raise ModelError(f"{where}: configs.{key}: unknown keys {reader.key_names(unknown)};"
+                         " expected pose or qa, and near")
     from .position import solve_fk, solve_ik
 
     near = value.get("near")
@@ -121,11 +123,13 @@ def from_mapping(data, where: str = "mechanism", directory=None) -> Mechanism:
         raise ModelError(f"{where}: expected a mapping at the top level, got {type(data).__name__}")
     unknown = set(data) - TOP_KEYS
     if unknown:
-        raise ModelError(f"{where}: unknown top-level fields {reader.key_names(unknown)}; expected some of {sorted(TOP_KEYS)}")
+        raise ModelError(f"{where}: unknown top-level fields {reader.key_names(unknown)};"
+                         f" expected some of {sorted(TOP_KEYS)}")
     if data.get("kind") != "parallel":
         raise ModelError(f"{where}: kind: expected 'parallel' (a mechanism file), got {reader.shown(data.get('kind'))}")
     if isinstance(data.get("kinedyn"), bool) or data.get("kinedyn", FORMAT_VERSION) != FORMAT_VERSION:
-        raise ModelError(f"{where}: kinedyn: expected format version {FORMAT_VERSION}, got {reader.shown(data.get('kinedyn'))}")
+        raise ModelError(f"{where}: kinedyn: expected format version {FORMAT_VERSION},"
+                         f" got {reader.shown(data.get('kinedyn'))}")
     planar = data.get("planar", False)
     if not isinstance(planar, bool):
         raise ModelError(f"{where}: planar: expected true or false, got {reader.shown(planar)}")
@@ -152,7 +156,7 @@ def from_mapping(data, where: str = "mechanism", directory=None) -> Mechanism:
         if not isinstance(row, dict):
             raise ModelError(f"{where}: legs[{i}]: expected a mapping of fields, got {reader.shown(row)}")
         name = reader.text_field(row.get("name", f"leg{i + 1}"), f"{where}: legs[{i}].name", numbers=True)
-        at = f"{where}: leg {i + 1} ({name})"
+        at = f"{where}: leg {i + 1} ({name if len(name) <= 60 else name[:57] + '...'})"
         unknown = set(row) - LEG_KEYS
         if unknown:
             raise ModelError(f"{at}: unknown fields {reader.key_names(unknown)}; expected some of {sorted(LEG_KEYS)}")

@@ -79,7 +79,8 @@ class Scenario:
         segs = list(self.segments)
         duration = segs[index].duration if isinstance(duration, str) and duration == "keep" else duration
         if duration is not None and not (isinstance(duration, (int, float, np.floating)) and 0 < duration < np.inf):
-            raise ScenarioError(f"duration: expected a positive number of seconds, None or 'keep', got {shown(duration)}")
+            raise ScenarioError(f"duration: expected a positive number of seconds, None or 'keep',"
+                                f" got {shown(duration)}")
         duration = None if duration is None else float(duration)
         segs[index] = Segment(motion, duration, method, _label(self.position_names, index, motion))
         row = {"motion": motion, **({"method": method} if motion == "joint" else {}),
@@ -219,7 +220,8 @@ def _robot(rd, spec, base_dir, kd):
 def _joint_values(rd, robot, value, name):
     if isinstance(value, str):
         if value not in robot.configs:
-            rd.fail(name, f"{robot.name} has no configuration {shown(value)}; expected one of {', '.join(robot.configs)}"
+            rd.fail(name, f"{robot.name} has no configuration {shown(value)};"
+                    f" expected one of {', '.join(robot.configs)}"
                     " or a list of joint values")
         return np.array(robot.configs[value])
     q = rd.vector(value, robot.n, name, angle=True)
