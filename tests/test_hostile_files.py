@@ -139,7 +139,11 @@ def test_files_over_the_size_cap_are_refused_before_reading(box, tmp_path):
     big = tmp_path / "big.yaml"
     with open(big, "wb") as fh:
         fh.truncate(50 * 2**20)
-    named(box.outcome("kinedyn:load", str(big), timeout=20), "big.yaml", "over the limit of 8388608 bytes")
+    named(box.outcome("kinedyn:load", str(big), timeout=20), "big.yaml", "over the limit of 1048576 bytes")
+    urdf = tmp_path / "big.urdf"
+    with open(urdf, "wb") as fh:
+        fh.truncate(50 * 2**20)
+    named(box.outcome("kinedyn:load", str(urdf), timeout=20), "big.urdf", "over the limit of 8388608 bytes")
 
 
 @pytest.mark.parametrize("loader, name", [("kinedyn:load", "r.yaml"), ("kinedyn:load", "r.urdf"),

@@ -7,8 +7,9 @@ text only if
 * it is a **regular file** once opened (a FIFO, a device such as
   ``/dev/zero``, a directory, or a symlink to one of them is refused; the file
   is opened non-blocking, so a FIFO never blocks);
-* it holds at most :attr:`Limits.max_bytes` bytes (read with a bound, so a
-  file that grows while it is read is refused as well);
+* it holds at most :attr:`Limits.max_bytes` bytes (8 MiB), a YAML file at
+  most :attr:`Limits.max_yaml_bytes` (1 MiB) (read with a bound, so a file
+  that grows while it is read is refused as well);
 * it is valid **UTF-8** (a byte-order mark is dropped).
 
 :func:`load_yaml` parses YAML with PyYAML's safe loader (no Python tags, no
@@ -28,7 +29,7 @@ caller names) and name the file, and the line where YAML says where.
 
 The limits are a module-level :class:`Limits`, changed for a block of code
 with :func:`limits` (or for a process with the environment variables
-``KINEDYN_MAX_FILE_BYTES``, ``KINEDYN_MAX_YAML_NODES``)::
+``KINEDYN_MAX_FILE_BYTES``, ``KINEDYN_MAX_YAML_BYTES``, ``KINEDYN_MAX_YAML_NODES``)::
 
     with kd.model.reader.limits(max_bytes=64 * 2**20):
         big = kd.load("big.urdf")
@@ -72,6 +73,8 @@ class Limits:
 
     #: Largest file read, bytes (8 MiB: the largest manufacturer URDF we know is about 1 MiB).
     max_bytes: int = dataclasses.field(default_factory=lambda: _env_int("KINEDYN_MAX_FILE_BYTES", 8 * 2**20))
+    #: Largest YAML file, bytes (1 MiB: robot files are a few kB; PyYAML's safe loader parses about 1 MB/s).
+    max_yaml_bytes: int = dataclasses.field(default_factory=lambda: _env_int("KINEDYN_MAX_YAML_BYTES", 2**20))
     #: Deepest nesting of YAML lists and mappings (robot files need 5).
     max_depth: int = 64
     #: Largest YAML document, counted with every alias expanded.
@@ -158,8 +161,9 @@ def read_bytes(path, what: str = "file", error=ModelError, max_bytes: int | None
                     else "a socket" if stat.S_ISSOCK(info.st_mode) else "not a regular file")
             raise error(f"{path}: cannot read {what}: it is {kind}, not a regular file")
         if info.st_size > cap:
-            raise error(f"{path}: {what} is {info.st_size} bytes, over the limit of {cap} bytes"
-                        " (raise it with kinedyn.model.reader.limits(max_bytes=...) or KINEDYN_MAX_FILE_BYTES)")
+            raise error(f"{path}: {what} is {info.st_size} bytes, over the limit of {cap} bytes (raise it with"
+                        " kinedyn.model.reader.limits(max_bytes=..., max_yaml_bytes=...) or KINEDYN_MAX_FILE_BYTES,"
+                        " KINEDYN_MAX_YAML_BYTES)")
         chunks, total = [], 0
         while True:
             try:
@@ -189,10 +193,10 @@ def decode(data: bytes, where: str, what: str, error=ModelError) -> str:
     return text[1:] if text.startswith("\ufeff") else text
 
 
-def read_text(path, what: str = "file", error=ModelError) -> str:
+def read_text(path, what: str = "file", error=ModelError, max_bytes: int | None = None) -> str:
     """The UTF-8 text of a regular file within the limits (see the module docstring)."""
     path = check_path(path, what, error)
-    return decode(read_bytes(path, what, error), str(path), what, error)
+    return decode(read_bytes(path, what, error, max_bytes), str(path), what, error)
 
 
 # -- YAML --------------------------------------------------------------------------------------
@@ -293,7 +297,8 @@ def parse_yaml(text: str, where: str, error=ModelError):
 def load_yaml(path, what: str = "file", error=ModelError):
     """Read and parse a YAML file within the limits; errors (``error``) name the file."""
     path = check_path(path, what, error)
-    return parse_yaml(read_text(path, what, error), str(path), error)
+    cap = min(LIMITS.max_bytes, LIMITS.max_yaml_bytes)
+    return parse_yaml(read_text(path, what, error, cap), str(path), error)
 
 
 # -- typed fields -------------------------------------------------------------------------------
