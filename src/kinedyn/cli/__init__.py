@@ -109,6 +109,9 @@ def _report(err) -> tuple[int, tuple | None]:
         if type(err).__name__ == "Abort":
             print("kinedyn: aborted", file=sys.stderr)
             return 1, ("Abort", "aborted")
+        if type(err).__name__ == "NoArgsIsHelpError":  # `kinedyn` alone: the help, as it is
+            print(err.format_message(), file=sys.stderr)
+            return 2, ("UsageError", "no command given")
         message = _one_line(err.format_message())
         print(f"kinedyn: error: {message}", file=sys.stderr)
         return (2 if code in (1, 2) else code), ("UsageError", message)
