@@ -11,7 +11,9 @@ import typer
 
 from ..errors import ArgumentError
 
-RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Built-in robot name, or a .yaml / .urdf file.")]
+RobotArg = Annotated[str, typer.Argument(
+    metavar="ROBOT", help="Built-in robot name, or a .yaml / .urdf file (a .xacro file only with --allow-xacro,"
+                          " which runs the file's code).")]
 TipOpt = Annotated[Optional[str], typer.Option("--tip", help="URDF: the link that ends the chain.")]
 BaseOpt = Annotated[Optional[str], typer.Option("--base", help="URDF: the link that starts the chain.")]
 QOpt = Annotated[Optional[str], typer.Option(
@@ -22,18 +24,48 @@ LinkOpt = Annotated[Optional[str], typer.Option(
     "--link", help="Link index 0..n, a link name, or 'tool' (default).")]
 
 
+def count_option(value, option: str, kind: str, low: int = 1) -> int:
+    """An integer option within its budget (``kinedyn._budget.CAPS[kind]``), checked before any work or output."""
+    from .. import _budget
+
+    return _budget.count(value, option, kind, low)
+
+
+def time_option(value, option: str, allow_none: bool = False, low: float = 0.0, high: float = 1e9):
+    """A positive, finite time (s) within ``(low, high]``, checked before any work or output."""
+    if value is None and allow_none:
+        return None
+    if value is None or not (np.isfinite(value) and low < value <= high):
+        raise ArgumentError(f"{option}: expected a time in seconds in ({low:g}, {high:g}], got {value}")
+    return float(value)
+
+
+def finite_option(value, option: str, low: float = -np.inf, high: float = np.inf) -> float:
+    """A finite number option within ``[low, high]``."""
+    if value is None or not (np.isfinite(value) and low <= value <= high):
+        raise ArgumentError(f"{option}: expected a finite number in [{low:g}, {high:g}], got {value}")
+    return float(value)
+
+
 def say(message: str) -> None:
     """A progress note for the user, on stderr (stdout stays clean for --json)."""
     print(message, file=sys.stderr, flush=True)
 
 
+#: Whether ``--allow-xacro`` was given to the running command (taken out of the arguments by ``cli.main``).
+ALLOW_XACRO = {"on": False}
+
+
 def load_robot(name: str, tip=None, base=None):
-    """The robot named on the command line; compiling kernels is announced on stderr."""
+    """The robot named on the command line; compiling kernels is announced on stderr.
+
+    A ``.xacro`` file is expanded only with ``--allow-xacro`` (it runs the file's code).
+    """
     import kinedyn as kd
     from .._kernels import set_compile_notifier
 
     set_compile_notifier(say)
-    return kd.load(name, tip=tip, base=base)
+    return kd.load(name, tip=tip, base=base, allow_xacro=ALLOW_XACRO["on"])
 
 
 def parse_numbers(text: str, option: str, count: int | None = None) -> np.ndarray:
