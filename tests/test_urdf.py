@@ -95,14 +95,16 @@ HAND_LINKS = ["forearm", link_xml("palm", 0.4, (0, 0, 0.05), inertia=(1e-3, 0, 0
 
 
 def test_branches_give_the_chain_to_the_tip_and_merge_rigid_branches(tmp_path, rng):
-    """A hand: tip picks the finger; other fingers are dropped, the rigid camera merges into the palm."""
+    """A hand: tip picks the finger; the other finger (held at 0) and the rigid camera merge into the palm."""
     path = write(tmp_path, robot_xml(HAND_LINKS, HAND))
     with pytest.raises(ModelError, match="candidate tip links camera, f1_tip, f2_tip") as err:
         kd.load(path)
     assert str(path) in str(err.value)
     robot = kd.load(path, tip="f1_tip")
     assert robot.joint_names == ("wrist", "f1_base", "f1_mid")
-    assert robot.extras["dropped_joints"] == ["f2_base", "f2_mid"]
+    assert robot.extras["dropped_joints"] == []
+    assert robot.extras["merged_branches"] == ["f2_base (revolute, held at 0) → link palm",
+                                               "f2_mid (revolute, held at 0) → link palm"]
     assert "camera_mount → link palm" in robot.extras["merged_fixed_joints"]
     assert robot.links[0].mass == pytest.approx(0.5, abs=1e-15)
     assert robot.links[0].com == pytest.approx((0.4 * np.array([0, 0, 0.05]) + 0.1 * (
@@ -242,15 +244,17 @@ XACRO = """<?xml version="1.0"?>
 
 
 def test_xacro_files_are_expanded(tmp_path, rng):
-    """A .xacro file with a property and a macro loads like the URDF it expands to."""
-    robot = kd.load(write(tmp_path, XACRO, "two.urdf.xacro"))
+    """With the opt-in, a .xacro file with a property and a macro loads like the URDF it expands to."""
+    with pytest.raises(ModelError, match="allow_xacro=True"):
+        kd.load(write(tmp_path, XACRO, "two.urdf.xacro"))
+    robot = kd.load(tmp_path / "two.urdf.xacro", allow_xacro=True)
     spec = [joint(f"j{i}", "revolute", p, f"l{i}", xyz=(0, 0, 0.35), rpy=(np.pi / 2, 0, 0))
             for i, p in ((1, "base"), (2, "l1"))]
     q = rng.uniform(-1, 1, size=2)
     assert robot.joint_names == ("j1", "j2")
     assert np.abs(robot.fk(q) - fk_ref(spec, {"j1": q[0], "j2": q[1]}, "l2", "base")).max() < 1e-12
     with pytest.raises(ModelError, match="xacro could not expand the file"):
-        kd.load(write(tmp_path, XACRO.replace("${len}", "${length}"), "broken.xacro"))
+        kd.load(write(tmp_path, XACRO.replace("${len}", "${length}"), "broken.xacro"), allow_xacro=True)
 
 
 def test_xacro_without_the_xacro_package_says_how_to_install_it(tmp_path, monkeypatch):
@@ -258,7 +262,7 @@ def test_xacro_without_the_xacro_package_says_how_to_install_it(tmp_path, monkey
     path = write(tmp_path, XACRO, "two.xacro")
     monkeypatch.setitem(sys.modules, "xacro", None)
     with pytest.raises(ModelError, match="pip install xacro") as err:
-        kd.load(path)
+        kd.load(path, allow_xacro=True)
     assert str(path) in str(err.value)
 
 

@@ -11,7 +11,9 @@ import typer
 
 from ..errors import ArgumentError
 
-RobotArg = Annotated[str, typer.Argument(metavar="ROBOT", help="Built-in robot name, or a .yaml / .urdf file.")]
+RobotArg = Annotated[str, typer.Argument(
+    metavar="ROBOT", help="Built-in robot name, or a .yaml / .urdf file (a .xacro file only with --allow-xacro,"
+                          " which runs the file's code).")]
 TipOpt = Annotated[Optional[str], typer.Option("--tip", help="URDF: the link that ends the chain.")]
 BaseOpt = Annotated[Optional[str], typer.Option("--base", help="URDF: the link that starts the chain.")]
 QOpt = Annotated[Optional[str], typer.Option(
@@ -22,18 +24,48 @@ LinkOpt = Annotated[Optional[str], typer.Option(
     "--link", help="Link index 0..n, a link name, or 'tool' (default).")]
 
 
+def count_option(value, option: str, kind: str, low: int = 1) -> int:
+    """An integer option within its budget (``kinedyn._budget.CAPS[kind]``), checked before any work or output."""
+    from .. import _budget
+
+    return _budget.count(value, option, kind, low)
+
+
+def time_option(value, option: str, allow_none: bool = False, low: float = 0.0, high: float = 1e9):
+    """A positive, finite time (s) within ``(low, high]``, checked before any work or output."""
+    if value is None and allow_none:
+        return None
+    if value is None or not (np.isfinite(value) and low < value <= high):
+        raise ArgumentError(f"{option}: expected a time in seconds in ({low:g}, {high:g}], got {value}")
+    return float(value)
+
+
+def finite_option(value, option: str, low: float = -np.inf, high: float = np.inf) -> float:
+    """A finite number option within ``[low, high]``."""
+    if value is None or not (np.isfinite(value) and low <= value <= high):
+        raise ArgumentError(f"{option}: expected a finite number in [{low:g}, {high:g}], got {value}")
+    return float(value)
+
+
 def say(message: str) -> None:
     """A progress note for the user, on stderr (stdout stays clean for --json)."""
     print(message, file=sys.stderr, flush=True)
 
 
+#: Whether ``--allow-xacro`` was given to the running command (taken out of the arguments by ``cli.main``).
+ALLOW_XACRO = {"on": False}
+
+
 def load_robot(name: str, tip=None, base=None):
-    """The robot named on the command line; compiling kernels is announced on stderr."""
+    """The robot named on the command line; compiling kernels is announced on stderr.
+
+    A ``.xacro`` file is expanded only with ``--allow-xacro`` (it runs the file's code).
+    """
     import kinedyn as kd
     from .._kernels import set_compile_notifier
 
     set_compile_notifier(say)
-    return kd.load(name, tip=tip, base=base)
+    return kd.load(name, tip=tip, base=base, allow_xacro=ALLOW_XACRO["on"])
 
 
 def parse_numbers(text: str, option: str, count: int | None = None) -> np.ndarray:
@@ -128,3 +160,56 @@ def fmt(v, digits: int = 6) -> str:
     if arr.ndim == 0:
         return f"{float(arr) + 0.0:.{digits}g}"
     return "[" + ", ".join(f"{x + 0.0:.{digits}g}" if abs(x) > 1e-15 else "0" for x in arr) + "]"
+
+
+# <peers: --lock and --payload, shared by the commands that take them>
+LockOpt = Annotated[Optional[str], typer.Option(
+    "--lock", help="Lock joints at values (a reduced model): NAME=VALUE or NUMBER=VALUE (the # of kinedyn info),"
+                   " comma-separated, e.g. 'panda_joint7=0.5,3=-1'. Values in rad/m (--deg: degrees).")]
+PayloadOpt = Annotated[Optional[str], typer.Option(
+    "--payload", help="A rigid payload held at the tool: MASS[,cx,cy,cz[,ixx,iyy,izz[,ixy,ixz,iyz]]] (kg; com in"
+                      " the tool frame, m; inertia about the com, kg m²). Default: none.")]
+
+
+def apply_lock(robot, text, deg: bool = False):
+    """``robot.lock(...)`` from ``--lock NAME=VALUE,...`` (joint names or the 1-based numbers of ``kinedyn info``)."""
+    if text is None:
+        return robot
+    joints, values = [], []
+    for part in [p for p in text.replace(" ", "").split(",") if p]:
+        key, sep, value = part.partition("=")
+        if not sep or not key:
+            raise ArgumentError(f"--lock: expected NAME=VALUE or NUMBER=VALUE pairs, got {part!r}")
+        if key.isdigit():
+            k = int(key)
+            if not 1 <= k <= robot.n:
+                raise ArgumentError(f"--lock: joint number {k} is not in 1..{robot.n}")
+            key = robot.joint_names[k - 1]
+        if key not in robot.joint_names:
+            raise ArgumentError(f"--lock: {robot.name} has no joint {key!r}; joints: {', '.join(robot.joint_names)}")
+        try:
+            x = float(value)
+        except ValueError:
+            raise ArgumentError(f"--lock: expected a number for {key}, got {value!r}") from None
+        if deg and robot.joints[robot.joint_names.index(key)].type == "R":
+            x = float(np.radians(x))
+        joints.append(key)
+        values.append(x)
+    if not joints:
+        raise ArgumentError("--lock: expected NAME=VALUE pairs, got nothing")
+    return robot.lock(joints, values)
+
+
+def apply_payload(robot, text):
+    """``robot.with_payload(...)`` from ``--payload MASS[,cx,cy,cz[,ixx,iyy,izz[,ixy,ixz,iyz]]]``."""
+    if text is None:
+        return robot
+    v = parse_numbers(text, "--payload")
+    if len(v) not in (1, 4, 7, 10):
+        raise ArgumentError(f"--payload: expected MASS, MASS,cx,cy,cz, or those and 3 or 6 inertia values,"
+                            f" got {len(v)} numbers ({text!r})")
+    inertia = v[4:] if len(v) > 4 else None
+    try:
+        return robot.with_payload(v[0], v[1:4] if len(v) >= 4 else None, inertia)
+    except ArgumentError as err:
+        raise ArgumentError(f"--payload: {err}") from None
