@@ -371,8 +371,9 @@ def test_view_command_rejects_bad_input_with_one_line(capsys):
         assert code == 2 and text in err and err.strip().count("\n") == 0, (args, err)
 
 
-def test_view_command_serves_until_ctrl_c_and_exits_130():
-    """`kinedyn view planar2r` prints its address, serves the page, and stops quietly on SIGINT (exit 130)."""
+@pytest.mark.parametrize("signum, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_view_command_serves_until_interrupted_and_exits_cleanly(signum, code):
+    """`kinedyn view planar2r` prints its address, serves the page, and stops quietly on Ctrl-C / SIGTERM."""
     exe = [sys.executable, "-c", "from kinedyn.cli import main; main()", "view", "planar2r", "--q", "stretched"]
     proc = subprocess.Popen(exe, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"})
@@ -381,14 +382,16 @@ def test_view_command_serves_until_ctrl_c_and_exits_130():
         assert "http://127.0.0.1:" in line, line
         port = int(line.split("http://127.0.0.1:")[1].split("/")[0])
         assert _get(port, "/")[0] == 200
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signum)
         out, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-    assert proc.returncode == 130, err
-    assert "Traceback" not in err and "Error" not in err and err.strip().splitlines()[-1] == "kinedyn view: stopped"
+    assert proc.returncode == code, err
+    assert "Traceback" not in err and "rror" not in err and err.strip().splitlines()[-1] == "kinedyn: interrupted"
+    with pytest.raises(OSError):
+        _get(port, "/")
 
 
 def test_viewer_docs_page_code_runs():

@@ -1,7 +1,8 @@
 """``kinedyn view``: the arm (or a mechanism, or a pick-and-place scenario) in the browser, live.
 
 A thin shell over :func:`kinedyn.viz.view`: it starts the viewer, prints its
-address, and serves until Ctrl-C (exit code 130, after closing the server).
+address, and serves until Ctrl-C or SIGTERM (the server is closed first;
+:func:`kinedyn.cli.main` then prints ``kinedyn: interrupted`` and exits 130 or 143).
 """
 
 from __future__ import annotations
@@ -139,9 +140,5 @@ def view(robot: ViewRobotArg = None, q: ViewQOpt = None, deg: DegOpt = False,
             webbrowser.open(handle.url)
         while not handle.wait(0.5):
             pass
-    except KeyboardInterrupt:
-        handle.close()
-        say("kinedyn view: stopped")
-        raise typer.Exit(130) from None
-    finally:
+    finally:  # Ctrl-C (SIGINT) or SIGTERM: the server is closed, then main says "interrupted" (exit 130 / 143)
         handle.close()
