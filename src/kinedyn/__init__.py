@@ -59,6 +59,8 @@ from . import parallel
 from .parallel import load_mechanism, mechanisms
 
 
+# <sweep exports>: dask, distributed, zarr and xarray are imported on first use, not here
+from .analysis.sweep import SweepResult, open_sweep, sweep  # noqa: E402
 # <viz exports>: ``kd.viz`` is imported on first access (matplotlib is never imported by ``import kinedyn``)
 def __getattr__(name):
     if name == "viz":
@@ -70,4 +72,4 @@ def __getattr__(name):
 
 __all__ = ["Robot", "load", "models", "errors", "spatial", "KinedynError", "ModelError",
            "ModelNotFoundError", "parallel", "load_mechanism", "mechanisms", "lagrange", "simulate",
-           "computed_torque", "pd", "trajectory", "check_interference", "viz"]
+           "computed_torque", "pd", "trajectory", "check_interference", "viz", "sweep", "open_sweep", "SweepResult"]
