@@ -192,7 +192,8 @@ def sweep(robot, metrics=("sigma_min",), samples=None, *, grid=None, seed=0, chu
     seed : int
         With the sample index, the only source of the random configurations.
     chunk : int, optional
-        Samples per block (rounded up to a whole number of 1024-sample units; default 131072).
+        Samples per block (rounded up to a whole number of 1024-sample units; default about a 16th of
+        the samples, at most 131072).
         Any value gives the same result; it only changes the work per task.
     client : None, "inline", str or distributed.Client
         ``None``: a local cluster of one process per core (started once); ``"tcp://host:8786"``:

@@ -24,7 +24,7 @@ from . import sweep_metrics as SM
 MAX_SAMPLES = 10 ** 11
 #: Largest number of voxels of the grid.
 MAX_VOXELS = 20_000_000
-#: Default samples per block (a whole number of units): about a second of work on one core.
+#: Largest default block (a whole number of units): a fraction of a second of work on one core.
 DEFAULT_CHUNK = 128 * SM.UNIT
 #: Largest block (a block's integer sums stay exact in float64 below this).
 MAX_CHUNK = 4096 * SM.UNIT
@@ -149,7 +149,7 @@ def make_plan(robot, metrics, samples=None, grid=None, seed=0, chunk=None, voxel
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
         raise ArgumentError(f"seed: expected a non-negative integer, got {seed!r}")
     if chunk is None:
-        chunk = min(DEFAULT_CHUNK, -(-samples // SM.UNIT) * SM.UNIT)
+        chunk = min(DEFAULT_CHUNK, max(1, samples // (16 * SM.UNIT)) * SM.UNIT)  # 16 blocks or more
     chunk = _count(chunk, "chunk", 1, MAX_CHUNK, f"{MAX_CHUNK} samples")
     chunk = -(-chunk // SM.UNIT) * SM.UNIT  # a whole number of units
     keep_worst = _count(keep_worst, "keep_worst", 0, 10_000)

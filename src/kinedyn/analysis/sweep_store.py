@@ -2,10 +2,10 @@
 
 Layout of ``out`` (a directory):
 
-* ``kinedyn-sweep.json`` — the arguments, their fingerprint and whether the
+* ``kinedyn/status.json`` — the arguments, their fingerprint and whether the
   sweep is complete; written whole or not at all (an atomic rename), and
   the one thing that decides what the store holds.
-* ``kinedyn-checkpoint.npz`` — the exact reductions of the finished blocks
+* ``kinedyn/checkpoint.npz`` — the exact reductions of the finished blocks
   and which blocks those are; replaced whole (atomic rename) every few
   seconds and at the end. A block counts as done only once it is in here.
 * per-sample arrays (``q``, ``position``, one per metric; when asked), in
@@ -13,7 +13,10 @@ Layout of ``out`` (a directory):
   A block killed mid-write is not in the checkpoint, so it is computed and
   written again, with the same values.
 * the voxel grids, histograms and worst configurations, written once at the
-  end, before ``kinedyn-sweep.json`` says ``complete``.
+  end, before ``kinedyn/status.json`` says ``complete``.
+
+``kinedyn/`` is a (memberless) Zarr group of its own, so its two files are
+not in the way of anything that lists the store's arrays.
 
 Opening it with a different set of arguments is refused (the fingerprint
 names the arguments that differ); a complete store is read, not recomputed.
@@ -31,8 +34,8 @@ import numpy as np
 from .._io import atomic_path, write_text_atomic
 from ..errors import ArgumentError
 
-STATUS = "kinedyn-sweep.json"
-CHECKPOINT = "kinedyn-checkpoint.npz"
+STATUS = "kinedyn/status.json"
+CHECKPOINT = "kinedyn/checkpoint.npz"
 
 
 def read_status(out) -> dict | None:
@@ -71,7 +74,8 @@ def prepare(plan, out):
         if out.exists() and (not out.is_dir() or any(out.iterdir())):
             raise ArgumentError(f"out: {out} exists and is not a kinedyn sweep; choose a new path")
         try:
-            zarr.open_group(str(out), mode="w", attributes={"kinedyn_sweep": plan.arguments()})
+            root = zarr.open_group(str(out), mode="w", attributes={"kinedyn_sweep": plan.arguments()})
+            root.create_group("kinedyn", attributes={"note": "status and checkpoint of a kinedyn sweep"})
         except OSError as err:
             raise ArgumentError(f"out: cannot create {out}: {err.strerror or err}") from None
         if plan.save_samples:
