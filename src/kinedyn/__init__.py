@@ -61,6 +61,8 @@ from .parallel import load_mechanism, mechanisms
 
 # <sweep exports>: dask, distributed, zarr and xarray are imported on first use, not here
 from .analysis.sweep import SweepResult, open_sweep, sweep  # noqa: E402
+from .analysis.tolerance import tolerance_study  # noqa: E402
+from .analysis.ik_dataset import ik_dataset  # noqa: E402
 # <viz exports>: ``kd.viz`` is imported on first access (matplotlib is never imported by ``import kinedyn``)
 def __getattr__(name):
     if name == "viz":
@@ -72,4 +74,5 @@ def __getattr__(name):
 
 __all__ = ["Robot", "load", "models", "errors", "spatial", "KinedynError", "ModelError",
            "ModelNotFoundError", "parallel", "load_mechanism", "mechanisms", "lagrange", "simulate",
-           "computed_torque", "pd", "trajectory", "check_interference", "viz", "sweep", "open_sweep", "SweepResult"]
+           "computed_torque", "pd", "trajectory", "check_interference", "viz", "sweep", "open_sweep", "SweepResult",
+           "tolerance_study", "ik_dataset"]
