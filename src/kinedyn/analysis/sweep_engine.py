@@ -23,6 +23,7 @@ import atexit
 import logging
 import os
 import time
+import warnings
 
 import numpy as np
 
@@ -157,8 +158,10 @@ def embedded_client(workers: int | None = None):
     env = dict(WORKER_ENV)
     if os.environ.get("NUMBA_CACHE_DIR"):
         env["NUMBA_CACHE_DIR"] = os.environ["NUMBA_CACHE_DIR"]
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                           scheduler_port=0, dashboard_address=None, silence_logs=logging.ERROR, env=env)
+    with warnings.catch_warnings():  # "port 8787 in use, serving on another": not the user's concern here
+        warnings.filterwarnings("ignore", message=".*already in use", category=UserWarning)
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                               scheduler_port=0, dashboard_address=None, silence_logs=logging.ERROR, env=env)
     client = Client(cluster)
     if not _EMBEDDED:
         atexit.register(_close_embedded)

@@ -177,3 +177,100 @@ def _print_summary(res, out) -> None:
                       + ", ".join(f"{x:.4f}" for x in w["q"]) + "]")
     if out is not None:
         con.print(f"written to [bold]{out}[/bold] (xarray.open_zarr opens it; `kinedyn workspace --from {out}` draws it)")
+
+
+@app.command()
+def tolerance(robot: RobotArg,
+              q: Annotated[Optional[str], typer.Option(
+                  "--q", help="Joint values, comma-separated, or a configuration name (default: ready).")] = None,
+              position: Annotated[float, typer.Option("--position", help="Joint placement error, std, m.")] = 0.0,
+              angle: Annotated[float, typer.Option("--angle", help="Joint placement error, std, rad.")] = 0.0,
+              dh: Annotated[Optional[str], typer.Option(
+                  "--dh", help="DH parameter errors (std): a,d,alpha,theta, e.g. 1e-4,1e-4,1e-4,1e-4.")] = None,
+              joint_offset: Annotated[float, typer.Option(
+                  "--joint-offset", help="Joint zero-offset error, std, rad or m.")] = 0.0,
+              encoder: Annotated[float, typer.Option(
+                  "--encoder", help="Encoder resolution, rad or m: a uniform reading error of +-resolution/2.")]
+              = 0.0,
+              samples: Annotated[str, typer.Option("--samples", help="As-built arms (at most 1e7).")] = "2000",
+              seed: SeedOpt = 0,
+              scheduler: SchedulerOpt = None, workers: WorkersOpt = None, json_out: JsonOpt = False):
+    """Monte-Carlo tolerance study: tool pose covariance, sigma_min and torque margins of as-built arms."""
+    from ..analysis.tolerance import tolerance_study
+    from .common import parse_numbers, parse_q
+
+    n = parse_count(samples, "--samples", 10 ** 7, "1e7")
+    if n < 2:
+        raise ArgumentError("--samples: expected at least 2 arms")
+    tol = {}
+    for name, value in (("position", position), ("angle", angle), ("joint_offset", joint_offset)):
+        if not (0 <= value < math.inf):
+            raise ArgumentError(f"--{name.replace('_', '-')}: expected a standard deviation >= 0, got {value}")
+        if value:
+            tol[name] = value
+    if not (0 <= encoder < math.inf):
+        raise ArgumentError(f"--encoder: expected a resolution >= 0, got {encoder}")
+    if encoder:
+        tol["encoder"] = ("uniform", encoder / 2)
+    if dh is not None:
+        values = parse_numbers(dh, "--dh", 4)
+        if (values < 0).any():
+            raise ArgumentError(f"--dh: expected standard deviations >= 0, got {dh!r}")
+        tol.update({k: float(v) for k, v in zip(("a", "d", "alpha", "theta"), values) if v})
+    if not tol:
+        raise ArgumentError("tolerance: give at least one error (--position, --angle, --dh, --joint-offset, --encoder)")
+    client = _client(scheduler, workers)
+    r = load_robot(robot)
+    qv = parse_q(r, q if q is not None else ("ready" if "ready" in r.configs else None))
+    study = tolerance_study(r, qv, tol, n, seed=seed, client="inline" if client is None and workers is None
+                            else client, workers=workers)
+    if json_out:
+        print_json({"robot": r.name, "q": qv, "tolerances": {k: list(v) if isinstance(v, tuple) else v
+                                                               for k, v in tol.items()}, **study.to_dict()})
+        return
+    con = console()
+    p, s = study.position_error, study.sigma_min
+    std = study.to_dict()["std"]
+    con.print(f"{r.name}: {study.samples} as-built arms at q = [" + ", ".join(f"{x:.4g}" for x in qv) + "]")
+    con.print(f"  tool position error: median {p['p50']:.3g} m, 95% {p['p95']:.3g} m, 99% {p['p99']:.3g} m,"
+              f" max {p['max']:.3g} m")
+    con.print("  pose error std \\[x y z wx wy wz]: [" + ", ".join(f"{x:.3g}" for x in std) + "] (m, rad)")
+    con.print(f"  sigma_min: nominal {s['nominal']:.6g}, mean {s['mean']:.6g}, std {s['std']:.3g}, 1% {s['p01']:.6g}")
+    if study.torque_ratio:
+        t = study.torque_ratio
+        con.print(f"  gravity torque / effort limit: nominal {t['nominal']:.4g}, mean {t['mean']:.4g},"
+                  f" 99% {t['p99']:.4g}, max {t['max']:.4g}")
+
+
+@app.command("ik-dataset")
+def ik_dataset(robot: RobotArg,
+               out: Annotated[str, typer.Option("--out", help="Zarr store to write (a new directory).")],
+               samples: Annotated[str, typer.Option("--samples", help="Random reachable poses (at most 1e8).")]
+               = "1000",
+               seed: SeedOpt = 0,
+               scheduler: SchedulerOpt = None, workers: WorkersOpt = None, json_out: JsonOpt = False):
+    """Write random reachable poses with every verified IK solution (all closed-form branches) to Zarr."""
+    from pathlib import Path
+
+    from ..analysis.ik_dataset import ik_dataset as make
+
+    n = parse_count(samples, "--samples", 10 ** 8, "1e8")
+    client = _client(scheduler, workers)
+    if Path(out).exists() and (not Path(out).is_dir() or any(Path(out).iterdir())):
+        raise ArgumentError(f"--out: {out} exists; an IK data set is written to a new path")
+    r = load_robot(robot)
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn(f"{r.name}: IK data set"), BarColumn(), MofNCompleteColumn(), TextColumn("blocks"),
+                   TimeElapsedColumn(), console=Console(stderr=True))
+    task = bar.add_task("ik", total=None)
+    with bar:
+        d = make(r, n, out, seed=seed, client="inline" if client is None and workers is None else client,
+                 workers=workers, progress=lambda done, total: bar.update(task, completed=done, total=total))
+    if json_out:
+        print_json({"robot": r.name, **d.to_dict()})
+        return
+    kind = f"closed form, {len(d.branches)} branches" if d.closed_form else "numerical IK (no closed form)"
+    console().print(f"{r.name}: {d.samples} poses, {d.solutions} verified solutions ({kind}) written to"
+                    f" [bold]{d.path}[/bold]")

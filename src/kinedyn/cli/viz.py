@@ -82,9 +82,14 @@ def workspace(robot: RobotArg,
               band: Annotated[Optional[float], typer.Option(
                   "--band", help="Half-thickness of the slice, m (default 3% of the reach).")] = None,
               seed: Annotated[int, typer.Option("--seed", help="Seed of the random configurations.")] = 0,
+              from_: Annotated[Optional[str], typer.Option(
+                  "--from", help="Draw a finished sweep (the Zarr store of `kinedyn sweep --out`) instead of"
+                                 " sampling; --color names its metric (default its first).")] = None,
               tip: TipOpt = None, base: BaseOpt = None, json_out: JsonOpt = False):
     """Sample the reachable workspace; colour it by manipulability or sigma_min; mark singular surfaces."""
     _headless()
+    if from_ is not None:
+        return _workspace_from_sweep(robot, from_, out, color if color != "manipulability" else None, json_out)
     from ..viz import plot_workspace
 
     if samples is not None and samples < 1:
@@ -108,6 +113,25 @@ def workspace(robot: RobotArg,
     con.print(f"  reach {w.reach:.4g} m from the base; {w.color} from {w.values.min():.3g} to {w.values.max():.3g};"
               f" {int(w.near_singular.sum())} samples near a singular surface (sigma_min < {w.threshold:.3g},"
               f" red), {len(w.boundary)} boundary curve(s) (black).")
+
+
+def _workspace_from_sweep(robot, source, out, metric, json_out):
+    """``kinedyn workspace ROBOT --from ws.zarr``: the figure of a finished sweep (nothing is sampled)."""
+    from ..analysis.sweep import open_sweep
+    from ..viz import plot_sweep
+
+    result = open_sweep(source)
+    name = result.summary["robot"]
+    r = load_robot(robot)
+    if r.name != name:
+        raise ArgumentError(f"--from: {source} is a sweep of {name}, not of {r.name}")
+    p = plot_sweep(result, out, metric=metric)
+    if json_out:
+        print_json({"robot": name, "from": str(source), **p.to_dict()})
+        return
+    lo, hi = p.value_range
+    console().print(f"{name}: {result.summary['samples']} configurations of the sweep in {source}; {p.stat} of"
+                    f" {p.metric} from {lo:.3g} to {hi:.3g} on {p.cells} cells; figure written to [bold]{p.path}[/bold]")
 
 
 def read_trajectory_csv(path, robot):

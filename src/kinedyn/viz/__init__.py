@@ -11,7 +11,8 @@ from .workspace import WorkspacePlot, WorkspaceSamples, plot_workspace, sample_w
 from .animate import Animation, animate
 from ._backend import save_figure
 from .trajectory_plots import plot_interference, plot_trajectory
+from .sweep_figure import SweepPlot, plot_sweep
 
 __all__ = ["plot_arm", "ArmPlot", "DrawnEllipsoid", "LostArrow", "plot_workspace", "WorkspacePlot",
            "sample_workspace", "WorkspaceSamples", "animate", "Animation", "plot_trajectory", "plot_interference",
-           "save_figure"]
+           "save_figure", "plot_sweep", "SweepPlot"]
