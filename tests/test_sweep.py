@@ -232,7 +232,7 @@ def test_cli_errors_are_one_line_and_exit_2(capsys, tmp_path):
 def test_cli_json_summary_inline_equals_python(capsys, ur5, monkeypatch):
     """`kinedyn sweep --json` prints the summary of kd.sweep with the same arguments."""
     code = main(["sweep", "planar2r", "--metric", "sigma_min,reach", "--samples", "3e3", "--seed", "2",
-                 "--workers", "1", "--json"])
+                 "--scheduler", "inline", "--json"])
     out, err = capsys.readouterr()
     assert code == 0, err
     data = json.loads(out)

@@ -41,7 +41,10 @@ from ..dynamics import gravity_torques
 from ..errors import ArgumentError
 from ..kinematics import fk, jacobian
 from ._result import Result
-from .sweep_metrics import UNIT, default_rows
+from .sweep_metrics import default_rows
+
+#: As-built arms drawn from one generator (each arm is rebuilt, so a unit is small); blocks are whole units.
+UNIT = 64
 
 __all__ = ["tolerance_study", "ToleranceStudy", "KEYS"]
 
@@ -203,7 +206,7 @@ def tolerance_study(robot, q, tolerances, samples=1000, *, seed=0, chunk=None, c
         As-built arms (at most 10**7).
     seed : int
     chunk : int, optional
-        Arms per block (a whole number of 1024-arm units; default about a 16th of them).
+        Arms per block (a whole number of 64-arm units; default about a 16th of them, at most 1024).
     client : "inline", None, str or distributed.Client
         As for :func:`kinedyn.sweep`; default ``"inline"`` (this process: a study of thousands of
         arms takes seconds); ``None`` for the local cluster.
@@ -237,7 +240,7 @@ def tolerance_study(robot, q, tolerances, samples=1000, *, seed=0, chunk=None, c
     samples = _count(samples, "samples", 2, 10 ** 7, "1e7")
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
         raise ArgumentError(f"seed: expected a non-negative integer, got {seed!r}")
-    chunk = max(1, samples // (16 * UNIT)) * UNIT if chunk is None else _count(chunk, "chunk", 1, 10 ** 6)
+    chunk = min(16, max(1, samples // (16 * UNIT))) * UNIT if chunk is None else _count(chunk, "chunk", 1, 10 ** 6)
     chunk = -(-chunk // UNIT) * UNIT
     rows = default_rows(robot) if rows is None else parse_rows(rows)
     tau = robot.tau_max

@@ -19,7 +19,8 @@ from .app import app
 from .common import JsonOpt, RobotArg, console, load_robot, print_json, say
 
 SchedulerOpt = Annotated[Optional[str], typer.Option(
-    "--scheduler", help="Address of a running Dask scheduler, e.g. tcp://host:8786 (default: a local cluster).")]
+    "--scheduler", help="Address of a running Dask scheduler, e.g. tcp://host:8786 (default: a local cluster);"
+                        " 'inline' runs in this process without Dask.")]
 WorkersOpt = Annotated[Optional[int], typer.Option(
     "--workers", help="Worker processes of the local cluster (default: one per core).")]
 SeedOpt = Annotated[int, typer.Option("--seed", help="Seed of the random configurations.")]
@@ -41,6 +42,10 @@ def parse_count(text, option: str, cap: int = SAMPLE_CAP, cap_text: str = "1e11"
 
 
 def _client(scheduler, workers):
+    if scheduler == "inline":  # this process, no Dask: for tiny sweeps and tests
+        if workers is not None:
+            raise ArgumentError("--workers: not with --scheduler inline (one process, no Dask)")
+        return "inline"
     if scheduler is not None:
         if workers is not None:
             raise ArgumentError("--workers: only for the local cluster; a running scheduler has its own workers")
