@@ -161,7 +161,7 @@ def embedded_client(workers: int | None = None):
     with warnings.catch_warnings():  # "port 8787 in use, serving on another": not the user's concern here
         warnings.filterwarnings("ignore", message=".*already in use", category=UserWarning)
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               scheduler_port=0, dashboard_address=None, silence_logs=logging.ERROR, env=env)
+                               scheduler_port=0, dashboard_address=None, silence_logs=logging.CRITICAL, env=env)
     client = Client(cluster)
     if not _EMBEDDED:
         atexit.register(_close_embedded)
@@ -211,10 +211,14 @@ def run_tasks(client, robot, plan, tasks, on_result, token: str):
     threads = max(1, sum(client.nthreads().values()))
     window = 3 * threads + 2
     pending = iter(enumerate(tasks))
+    # the robot and the plan travel once to every worker (not with each task); a worker that joins later
+    # fetches them from a peer
+    shared_robot, shared_plan = client.scatter([robot, plan], broadcast=True, hash=False)
 
     def submit(item):
         i, (fn, arg) = item
-        return client.submit(fn, robot, plan, arg, key=f"kinedyn-{fn.__name__}-{token}-{i}", pure=False, retries=2)
+        return client.submit(fn, shared_robot, shared_plan, arg, key=f"kinedyn-{fn.__name__}-{token}-{i}",
+                             pure=False, retries=2)
 
     live = {}
     for _, item in zip(range(window), pending):

@@ -124,7 +124,7 @@ def plot_sweep(source, path=None, *, metric=None, stat=None, figsize=None, dpi: 
     Cm = np.where(C > 0, C, np.nan)
     im = ax1.pcolormesh(he, ve, Cm.T, cmap="Greys", norm="log", shading="flat", rasterized=True)
     fig.colorbar(im, ax=ax1, shrink=0.85, label="samples per cell")
-    ax1.set_title("where the tool goes: samples per cell", fontsize=10)
+    ax1.set_title("where the tool goes:\nsamples per cell", fontsize=10)
     unit = UNITS.get(metric, "")
     if vals is not None:
         fin = vals[np.isfinite(vals)]
@@ -132,7 +132,7 @@ def plot_sweep(source, path=None, *, metric=None, stat=None, figsize=None, dpi: 
         im2 = ax2.pcolormesh(he, ve, vals.T, cmap="viridis_r" if stat == "max" else "viridis", shading="flat",
                              norm="log" if log else None, rasterized=True)
         fig.colorbar(im2, ax=ax2, shrink=0.85, label=f"{stat} of {metric} ({unit})")
-        ax2.set_title(f"{stat} of {metric} over the configurations reaching each cell", fontsize=10)
+        ax2.set_title(f"{stat} of {metric}\nover the configurations reaching each cell", fontsize=10)
         hist = result.variables[f"{metric}_hist"][1]
         lo_e, hi_e = result.variables[f"{metric}_bin"][1], result.variables[f"{metric}_bin_upper"][1]
         keep = np.isfinite(lo_e) & np.isfinite(hi_e) & (hist > 0)
@@ -141,8 +141,9 @@ def plot_sweep(source, path=None, *, metric=None, stat=None, figsize=None, dpi: 
             if np.all(lo_e[keep] > 0) and hi_e[keep].max() / lo_e[keep].min() > 100:
                 ax3.set_xscale("log")
         m = s["metrics"][metric]
-        ax3.set_title(f"{metric} over all {s['samples']:.3g} samples: min {m['min']:.3g}, mean {m['mean']:.3g},"
-                      f" max {m['max']:.3g}", fontsize=9)
+        ax3.set_title(f"{metric} over all {s['samples']:.3g} samples", fontsize=10)
+        ax3.text(0.03, 0.96, f"min {m['min']:.3g}\nmean {m['mean']:.3g}\nmax {m['max']:.3g}", transform=ax3.transAxes,
+                 va="top", fontsize=9, bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "0.7"})
         ax3.set_xlabel(f"{metric} ({unit})")
         ax3.set_ylabel("samples")
         ax3.grid(alpha=0.3)
