@@ -268,9 +268,13 @@ def _run(robot, plan, client, out, progress, note, checkpoint_seconds, t0) -> Sw
     resumed = int(done.sum())
     if resumed:
         note(f"resuming {out}: {resumed} of {plan.blocks} blocks already done")
+    if client is not None:
+        note("preparing the kernels on every worker (numba compiles them on a fresh install, first run only;"
+             " later runs load them from its disk cache)")
+    tw = time.perf_counter()
     n = E.warm_workers(client, robot, plan)
     where = f"{n} worker{'s' if n != 1 else ''}" if client is not None else "this process"
-    note(f"kernels ready on {where}")
+    note(f"kernels ready on {where} ({time.perf_counter() - tw:.1f} s)")
     last = [time.perf_counter()]
     dex = {"done": dex_done}
 

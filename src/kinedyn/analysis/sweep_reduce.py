@@ -69,6 +69,9 @@ def worst_indices(values: np.ndarray, index: np.ndarray, direction: str, k: int)
     """Positions of the ``k`` worst entries (lowest or highest value, ties by lowest sample index)."""
     v = np.where(np.isnan(values), np.inf if direction == "high" else -np.inf, values)
     key = -v if direction == "high" else v
+    if len(key) > 4 * k > 0:  # only the candidates at or below the k-th key (all its ties included) are sorted
+        cand = np.flatnonzero(key <= np.partition(key, k - 1)[k - 1])
+        return cand[np.lexsort((index[cand], key[cand]))[:k]]
     return np.lexsort((index, key))[:k]
 
 
@@ -93,7 +96,14 @@ class Partial:
 def reduce_block(plan, block: int, index: np.ndarray, Q, P, values: dict) -> Partial:
     """Reduce one block's positions and metric values onto the plan's voxel grid."""
     vox, inside = plan.voxel_of(P)
-    voxels, inv = np.unique(vox[inside], return_inverse=True)
+    vin = vox[inside]
+    if plan.voxel_count <= 8 * len(vin):  # a dense count is cheaper than a sort
+        voxels = np.flatnonzero(np.bincount(vin, minlength=plan.voxel_count))
+        lut = np.empty(plan.voxel_count, np.int64)
+        lut[voxels] = np.arange(len(voxels))
+        inv = lut[vin]
+    else:
+        voxels, inv = np.unique(vin, return_inverse=True)
     part = Partial(block, len(index), voxels.astype(np.int64),
                    np.bincount(inv, minlength=len(voxels)).astype(np.int64), int((~inside).sum()))
     for m, x in values.items():

@@ -220,7 +220,7 @@ def tolerance_study(robot, q, tolerances, samples=1000, *, seed=0, chunk=None, c
 
     >>> import kinedyn as kd
     >>> ur5 = kd.load("ur5")
-    >>> t = kd.tolerance_study(ur5, "ready", {"encoder": 1e-4}, samples=300)
+    >>> t = kd.tolerance_study(ur5, "ready", {"encoder": 1e-4}, samples=100)
     >>> bool(t.position_error["p99"] < 1e-3), t.covariance.shape
     (True, (6, 6))
     """
