@@ -76,7 +76,7 @@ def main():
     ap.add_argument("--robot", default="ur5")
     ap.add_argument("--metric", default="reach,gravity_torque_margin")
     ap.add_argument("--samples", default="1e7")
-    ap.add_argument("--memory", default="1e6,1e7,1e8", help="sample counts of the client-memory scan")
+    ap.add_argument("--memory", default="1e6,1e7,1e8", help="sample counts of the client-memory scan ('' for none)")
     ap.add_argument("--memory-metric", default="reach")
     args = ap.parse_args()
     robot = kd.load(args.robot)
@@ -95,6 +95,7 @@ def main():
         base[k] = t
         rows.append([f"direct batched call, numba {k} thread{'s' if k > 1 else ''}", k, f"{N / t:,.0f}",
                      f"{t / N * 1e6:.3f}", "1.00"])
+        print(f"  ({rows[-1][0]}: {t:.1f} s; load average {os.getloadavg()[0]:.2f})", flush=True)
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     for w in sorted({1, cores}):
         E.embedded_client(w)      # start the cluster outside the timing (once per process in real use)
@@ -104,10 +105,13 @@ def main():
         t = time.perf_counter() - t0
         rows.append([f"kd.sweep, LocalCluster of {w} worker{'s' if w > 1 else ''}", w, f"{N / t:,.0f}",
                      f"{t / N * 1e6:.3f}", f"{t / base[w]:.2f}"])
+        print(f"  ({rows[-1][0]}: {t:.1f} s; load average {os.getloadavg()[0]:.2f})", flush=True)
         E._close_embedded()
     print()
     print(table(rows, ["run", "cores", "configurations/s", "us per configuration", "time / direct (same cores)"]))
     print()
+    if not args.memory.strip():
+        return
     mem = []
     E.embedded_client(cores)
     kd.sweep(robot, args.memory_metric, samples=4096)

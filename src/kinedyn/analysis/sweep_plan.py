@@ -14,6 +14,7 @@ import math
 import numbers
 import pickle
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -86,7 +87,7 @@ class SweepPlan:
         """Number of sampling blocks."""
         return -(-self.samples // self.chunk)
 
-    @property
+    @cached_property
     def voxel_count(self) -> int:
         return int(np.prod(self.dims))
 
@@ -95,11 +96,15 @@ class SweepPlan:
 
     def voxel_of(self, P: np.ndarray):
         """Flat voxel index of each position, and whether it lies inside the grid."""
-        k = np.floor((P - self.origin) / self.voxel).astype(np.int64)
-        dims = np.asarray(self.dims)
-        inside = np.all((k >= 0) & (k < dims), axis=1)
-        k = np.clip(k, 0, dims - 1)
-        return np.ravel_multi_index(k.T, self.dims), inside
+        flat = np.zeros(len(P), np.int64)
+        inside = np.ones(len(P), bool)
+        for i, d in enumerate(self.dims):
+            k = np.floor((P[:, i] - self.origin[i]) / self.voxel).astype(np.int64)
+            inside &= (k >= 0) & (k < d)
+            np.clip(k, 0, d - 1, out=k)
+            flat *= d
+            flat += k
+        return flat, inside
 
     def axes(self) -> list[np.ndarray]:
         """Voxel centres along x, y, z (m)."""

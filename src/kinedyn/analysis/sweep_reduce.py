@@ -43,8 +43,10 @@ def histogram_edges(metric: str, plan) -> np.ndarray:
 def limbs(x: np.ndarray) -> np.ndarray:
     """``(LIMBS, N)`` integer-valued float limbs of ``trunc(x * 2**SCALE)``; ``x`` finite, ``|x| < BIG``."""
     y = np.trunc(np.ldexp(x, SCALE))
-    out = np.empty((LIMBS, len(x)))
-    for k in range(LIMBS - 1, -1, -1):
+    out = np.zeros((LIMBS, len(x)))
+    big = float(np.max(np.abs(y))) if len(y) else 0.0
+    top = min(LIMBS - 1, int(np.log2(big)) // LIMB_BITS) if big >= 1.0 else 0   # higher limbs are all zero
+    for k in range(top, -1, -1):
         step = 2.0 ** (LIMB_BITS * k)
         lk = np.trunc(y / step)
         out[k] = lk
@@ -63,6 +65,15 @@ def limbs_to_float(L: np.ndarray) -> np.ndarray:
     for k in range(LIMBS - 1, -1, -1):
         total = total + np.ldexp(L[..., k].astype(float), LIMB_BITS * k - SCALE)
     return total
+
+
+def histogram(x: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """Counts per bin ``[e_i, e_i+1)`` (the last bin closed), as ``numpy.histogram`` gives, without its sort."""
+    nb = len(edges) - 1
+    i = np.searchsorted(edges, x, side="right") - 1
+    i[x == edges[-1]] = nb - 1
+    keep = (i >= 0) & (i < nb)
+    return np.bincount(i if keep.all() else i[keep], minlength=nb).astype(np.int64)
 
 
 def worst_indices(values: np.ndarray, index: np.ndarray, direction: str, k: int) -> np.ndarray:
@@ -106,13 +117,16 @@ def reduce_block(plan, block: int, index: np.ndarray, Q, P, values: dict) -> Par
         voxels, inv = np.unique(vin, return_inverse=True)
     part = Partial(block, len(index), voxels.astype(np.int64),
                    np.bincount(inv, minlength=len(voxels)).astype(np.int64), int((~inside).sum()))
+    every_inside = bool(inside.all())
     for m, x in values.items():
-        ok = np.isfinite(x) & (np.abs(x) < BIG)
-        part.nonfinite[m] = int((~ok).sum())
-        okin = ok[inside]
-        xi = x[inside]
-        g = inv[okin]
-        xs = xi[okin]
+        ok = np.abs(x) < BIG          # False for inf and NaN too
+        all_ok = bool(ok.all())
+        part.nonfinite[m] = 0 if all_ok else int((~ok).sum())
+        if all_ok and every_inside:
+            g, xs = inv, x
+        else:
+            okin = ok[inside]
+            g, xs = inv[okin], x[inside][okin]
         nb = len(voxels)
         fin = np.bincount(g, minlength=nb).astype(np.int64)
         mn = np.full(nb, np.inf)
@@ -120,9 +134,12 @@ def reduce_block(plan, block: int, index: np.ndarray, Q, P, values: dict) -> Par
         np.minimum.at(mn, g, xs)
         np.maximum.at(mx, g, xs)
         L = limbs(xs)
-        sums = np.stack([np.bincount(g, weights=L[k], minlength=nb) for k in range(LIMBS)], -1).astype(np.int64)
+        sums = np.zeros((nb, LIMBS), np.int64)
+        for k in range(LIMBS):
+            if L[k].any():
+                sums[:, k] = np.bincount(g, weights=L[k], minlength=nb)
         part.stats[m] = (fin, mn, mx, sums)
-        part.hist[m] = np.histogram(x[ok], bins=histogram_edges(m, plan))[0].astype(np.int64)
+        part.hist[m] = histogram(x if all_ok else x[ok], histogram_edges(m, plan))
         direction = plan.worse.get(m)
         if direction and plan.keep_worst:
             j = worst_indices(x, index, direction, plan.keep_worst)
