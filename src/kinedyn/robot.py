@@ -81,3 +81,6 @@ class Robot(RobotModel):
     composite_jacobian = dynamics.composite_jacobian
     kinetic_energy = dynamics.kinetic_energy
     potential_energy = dynamics.potential_energy
+    # <identification facade>
+    regressor = dynamics.regressor
+    dynamic_parameters = dynamics.dynamic_parameters

@@ -14,6 +14,8 @@ The lecture's equation of motion, in kinedyn's sign convention::
 :func:`composite_jacobian`         ``Jbar(q)``
 :func:`kinetic_energy`,            energies (rotor inertia included)
 :func:`potential_energy`
+:func:`regressor`,                 ``Y(q, qd, qdd)`` with ``Y @ pi == rnea`` and its parameters ``pi``
+:func:`dynamic_parameters`
 :func:`lagrange`                   symbolic ``M``, ``C``, ``G`` by Euler–Lagrange (sympy)
 :func:`simulate`                   integrate the forward dynamics (scipy)
 :func:`computed_torque`, :func:`pd`  ready-made torque laws for :func:`simulate`
@@ -29,9 +31,10 @@ from .friction import friction_torques
 from .gravity import gravity_torques
 from .inertia import inertia
 from .lagrange import LagrangeModel, NumericDynamics, lagrange
+from .regressor import dynamic_parameters, parameter_names, regressor
 from .rnea import rnea
 from .simulate import SimulationResult, simulate
 
 __all__ = ["rnea", "fdyn", "inertia", "coriolis", "gravity_torques", "friction_torques", "composite_jacobian",
            "kinetic_energy", "potential_energy", "lagrange", "LagrangeModel", "NumericDynamics", "simulate",
-           "SimulationResult", "computed_torque", "pd"]
+           "SimulationResult", "computed_torque", "pd", "regressor", "dynamic_parameters", "parameter_names"]
