@@ -17,8 +17,10 @@ URDF is being written elsewhere; CSV is read here with explicit checks.)
 
 Differentiation (:func:`differentiate`): a zero-phase (forward-backward)
 Butterworth low-pass of order 4 — ``scipy.signal.sosfiltfilt``, i.e.
-``filtfilt`` in second-order sections — at the stated cut-off, then central
-differences. The filtered ``q`` is the one used in the regressor; the
+``filtfilt`` in second-order sections — at the stated cut-off, then
+five-point central differences (error ``O(h^4)``: the second-order ones
+bias the accelerations by ``(w h)² / 12``, which against the small
+statistical errors of a long log is not negligible). The filtered ``q`` is the one used in the regressor; the
 torques are used as measured.
 """
 
@@ -282,8 +284,8 @@ def differentiate(t, q, cutoff: float | None = None) -> tuple:
 
     A Butterworth filter of order :data:`FILTER_ORDER` run forwards and
     backwards (``scipy.signal.sosfiltfilt``) at ``cutoff`` Hz (default
-    :data:`DEFAULT_CUTOFF`, at most 0.4 of the Nyquist frequency), then central
-    differences. The samples must be evenly spaced (to 1 %).
+    :data:`DEFAULT_CUTOFF`, at most 0.4 of the Nyquist frequency), then
+    five-point central differences. The samples must be evenly spaced (to 1 %).
 
     >>> import numpy as np
     >>> t = np.linspace(0, 2 * np.pi, 629)
@@ -311,6 +313,17 @@ def differentiate(t, q, cutoff: float | None = None) -> tuple:
     if len(t) <= pad:
         raise ArgumentError(f"q: expected more than {pad} samples to filter, got {len(t)}")
     qf = sosfiltfilt(sos, q, axis=0)
-    qd = np.gradient(qf, step, axis=0)
-    qdd = np.gradient(qd, step, axis=0)
-    return qf, qd, qdd, fc
+    return qf, _derivative(qf, step, 1), _derivative(qf, step, 2), fc
+
+
+def _derivative(x, h, order):
+    """First or second derivative along axis 0 by five-point central differences (error O(h^4));
+    second-order ones at the two samples of each end."""
+    out = np.gradient(x, h, axis=0) if order == 1 else np.gradient(np.gradient(x, h, axis=0), h, axis=0)
+    if len(x) >= 5:
+        a, b, c, d, e = x[:-4], x[1:-3], x[2:-2], x[3:-1], x[4:]
+        if order == 1:
+            out[2:-2] = (a - 8 * b + 8 * d - e) / (12 * h)
+        else:
+            out[2:-2] = (-a + 16 * b - 30 * c + 16 * d - e) / (12 * h * h)
+    return out
