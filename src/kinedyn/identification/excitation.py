@@ -17,9 +17,10 @@ conditions fix ``a_iL`` and ``b_iL``. The other coefficients minimise
 limits at 32 instants per period of the highest harmonic (constraints
 linear in the coefficients), solved by ``scipy.optimize.minimize(method=
 "SLSQP")`` with the gradient by forward differences in one batched regressor
-call. The result is then checked at the 64 knots per period of its
-piecewise form and, should it overshoot a limit between the constraint
-instants, scaled down about ``q0`` until it does not.
+call. The result is then checked at 512 instants per period of the
+highest harmonic and, should it overshoot a limit between the constraint
+instants, scaled down about ``q0`` until it does not (with a margin for the
+peaks between those instants).
 """
 
 from __future__ import annotations
@@ -39,6 +40,8 @@ __all__ = ["excite", "Excitation", "FourierTrajectory", "default_limits"]
 #: Default velocity and acceleration limits where the robot gives none (revolute, prismatic).
 DEFAULT_QD_MAX = {"R": 1.0, "P": 0.25}
 DEFAULT_QDD_MAX = {"R": 3.0, "P": 1.0}
+#: Instants per period of the highest harmonic at which the final motion is checked against the limits.
+CHECK_DENSITY = 512
 #: Half-range used for an unlimited joint (rad, m) around its start.
 UNLIMITED_RANGE = {"R": np.pi, "P": 0.5}
 
@@ -202,9 +205,10 @@ def _full(x, L):
 def _within(x, L, w, n, free, duration, low, high, vmax, amax) -> float:
     """The factor (<= 1) that brings the motion of coefficients ``x`` within the limits on a fine grid."""
     a, b = _full(x.reshape(n, free), L)
-    Q, QD, QDD = _series(a, b, w, np.zeros(n), np.linspace(0.0, duration, 64 * L + 1))
+    Q, QD, QDD = _series(a, b, w, np.zeros(n), np.linspace(0.0, duration, CHECK_DENSITY * L + 1))
     ratios = [np.max(np.maximum(Q / high, Q / low)), np.max(np.abs(QD) / vmax), np.max(np.abs(QDD) / amax)]
-    return min(1.0, 1.0 / max(max(ratios), 1e-300))
+    # between grid points a harmonic's peak exceeds the largest sample by at most (pi / density)² / 2
+    return min(1.0, (1.0 - (np.pi / CHECK_DENSITY) ** 2) / max(max(ratios), 1e-300))
 
 
 def excite(robot, duration: float = 20.0, harmonics: int = 5, samples: int = 60, q0=None, qd_max=None,
