@@ -54,6 +54,9 @@ from .dynamics import computed_torque, lagrange, pd, simulate  # noqa: E402
 # <trajectory exports>
 from . import trajectory
 from .trajectory import check_interference
+# <identification exports>
+from . import identification
+from .identification import identify
 # <parallel exports>
 from . import parallel
 from .parallel import load_mechanism, mechanisms
@@ -70,4 +73,4 @@ def __getattr__(name):
 
 __all__ = ["Robot", "load", "models", "errors", "spatial", "KinedynError", "ModelError",
            "ModelNotFoundError", "parallel", "load_mechanism", "mechanisms", "lagrange", "simulate",
-           "computed_torque", "pd", "trajectory", "check_interference", "viz"]
+           "computed_torque", "pd", "trajectory", "check_interference", "viz", "identification", "identify"]

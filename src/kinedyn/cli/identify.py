@@ -47,6 +47,10 @@ def excite(robot: RobotArg,
         raise ArgumentError(f"--encoder-bits: expected 0..64, got {encoder_bits}")
     if not rate > 0:
         raise ArgumentError(f"--rate: expected a positive sample rate, got {rate}")
+    if not (np.isfinite(duration) and duration > 0):
+        raise ArgumentError(f"--duration: expected a positive time in seconds, got {duration}")
+    if harmonics < 2:
+        raise ArgumentError(f"--harmonics: expected at least 2, got {harmonics}")
     r = load_robot(robot, tip, base)
     say(f"{r.name}: optimising a {duration:g} s excitation ({harmonics} harmonics per joint)")
     ex = make(r, duration=duration, harmonics=harmonics, qd_max=qd_max, qdd_max=qdd_max, maxiter=maxiter, seed=seed)

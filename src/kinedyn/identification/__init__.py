@@ -12,11 +12,11 @@ Layer: above :mod:`kinedyn.trajectory`, below :mod:`kinedyn.parallel`. See ``doc
 from .base import BaseParameters, base_parameters
 from .data import LogError, MotionLog, differentiate, read_log
 from .excitation import Excitation, FourierTrajectory, excite
-from .fit import identify
+from .fit import identify, validate
 from .physical import is_consistent
 from .result import IdentificationResult, Validation, robot_with_parameters
 from .synthetic import simulated_log
 
 __all__ = ["BaseParameters", "base_parameters", "MotionLog", "read_log", "differentiate", "LogError", "excite",
-           "Excitation", "FourierTrajectory", "identify", "IdentificationResult", "Validation",
+           "Excitation", "FourierTrajectory", "identify", "validate", "IdentificationResult", "Validation",
            "robot_with_parameters", "is_consistent", "simulated_log"]

@@ -34,7 +34,7 @@ from .data import MotionLog, read_log
 from .physical import consistency_margin, fit_physical, is_consistent
 from .result import IdentificationResult, _motion, robot_with_parameters
 
-__all__ = ["identify", "prepare", "METHODS"]
+__all__ = ["identify", "validate", "prepare", "METHODS"]
 
 METHODS = ("ols", "wls", "physical")
 #: Rows of joints slower than this (rad/s or m/s) are left out when friction is identified.
@@ -183,3 +183,22 @@ def identify(robot, data, method: str = "ols", cutoff: float | None = None, base
                                 nominal=base.K @ nominal_pi, parameters=full, rms=rms, sigma=sigma, cutoff=fc,
                                 condition=condition, consistent=bool(consistent or method == "physical"),
                                 samples=M, note="; ".join(notes), friction=bool(friction), min_speed=min_speed)
+
+
+def validate(robot, data, cutoff: float | None = None, min_speed: float = MIN_SPEED, friction: bool = True):
+    """RMS torque error per joint of any ``robot`` model on logged ``data`` (same forms as :func:`identify`).
+
+    ``q`` is differentiated as by :func:`identify` when ``qd, qdd`` are not logged.
+
+    >>> import numpy as np, kinedyn as kd
+    >>> arm = kd.load("planar2r")
+    >>> t = np.linspace(0, 1, 11)
+    >>> q = np.column_stack([t, -t]); qd = np.ones((11, 2)) * [1, -1]; qdd = np.zeros((11, 2))
+    >>> validate(arm, {"t": t, "q": q, "qd": qd, "qdd": qdd, "tau": arm.rnea(q, qd, qdd)}).rms
+    array([0., 0.])
+    """
+    from .result import validation
+
+    log = prepare(data, robot.n)
+    q, qd, qdd, _ = _motion(log, cutoff)
+    return validation(robot, q, qd, qdd, log.tau, log.source, friction, min_speed if friction else 0.0)

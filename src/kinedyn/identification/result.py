@@ -154,11 +154,9 @@ class IdentificationResult:
 
         ``q`` is differentiated as for the identification (the same cut-off unless ``cutoff`` is given).
         """
-        from .fit import prepare
+        from .fit import validate
 
-        log = prepare(data, self.robot.n)
-        q, qd, qdd, _ = _motion(log, self.cutoff if cutoff is None else cutoff)
-        return validation(self.robot, q, qd, qdd, log.tau, log.source, self.friction, self.min_speed)
+        return validate(self.robot, data, self.cutoff if cutoff is None else cutoff, self.min_speed, self.friction)
 
     def predict(self, q, qd, qdd) -> np.ndarray:
         """Torques of the identified model, ``rnea(robot, q, qd, qdd)``."""

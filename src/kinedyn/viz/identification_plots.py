@@ -49,10 +49,11 @@ def plot_identification(result, data, path=None, nominal=None, title=None):
             ax.plot(t, rnea(nominal, q, qd, qdd, friction=result.friction)[:, i], color="tab:orange", lw=0.9,
                     ls="--", label=f"nominal ({nominal.name})")
         ax.plot(t, predicted[:, i], color="tab:blue", lw=1.0, label=f"identified ({result.method})")
-        err = np.sqrt(np.mean((log.tau[:, i] - predicted[:, i]) ** 2))
+        moving = np.abs(qd[:, i]) >= result.min_speed          # as IdentificationResult.validate counts
+        err = np.sqrt(np.mean((log.tau[moving, i] - predicted[moving, i]) ** 2)) if moving.any() else 0.0
         ax.set_ylabel(f"τ{i + 1}", rotation=0, ha="right", va="center")
-        ax.text(0.995, 0.95, f"{robot.joints[i].name}: RMS error {err:.3g}", transform=ax.transAxes, ha="right",
-                va="top", fontsize=7, color="0.3")
+        ax.text(0.995, 0.04, f"{robot.joints[i].name}: RMS error {err:.3g}", transform=ax.transAxes, ha="right",
+                va="bottom", fontsize=7, color="0.3")
         ax.grid(True, lw=0.3, alpha=0.6)
     axes[0].legend(loc="upper left", fontsize=7, ncol=3, frameon=False)
     axes[-1].set_xlabel("t (s)")
