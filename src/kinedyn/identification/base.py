@@ -104,7 +104,7 @@ class BaseParameters:
         """Number of base parameters ``b``."""
         return len(self.independent)
 
-    def of(self, pi) -> np.ndarray:
+    def of(self, pi=None) -> np.ndarray:
         """``pi_b = K pi`` for full parameters ``pi`` (p,) (default: the robot's own)."""
         return self.K @ (dynamic_parameters(self.robot) if pi is None else np.asarray(pi, dtype=float))
 
