@@ -90,3 +90,6 @@ class Robot(RobotModel):
     com_jacobian = dynamics.com_jacobian
     with_payload = _model.with_payload
     lock = _model.lock
+    # <identification facade>
+    regressor = dynamics.regressor
+    dynamic_parameters = dynamics.dynamic_parameters
