@@ -30,7 +30,8 @@ def test_kernel_modules_use_the_abi_values():
 
 def test_status_codes_have_one_meaning_each():
     """Every entry-point status code is distinct and named."""
-    codes = [abi.OK, abi.BAD_SHAPE, abi.NOT_FINITE, abi.SINGULAR, abi.OVERFLOW, abi.BAD_TARGET, abi.BAD_OPTION]
+    codes = [abi.OK, abi.BAD_SHAPE, abi.NOT_FINITE, abi.SINGULAR, abi.OVERFLOW, abi.BAD_TARGET, abi.BAD_OPTION,
+             abi.OUTSIDE_LIMITS]
     assert len(set(codes)) == len(codes) and set(codes) == set(abi.STATUS_NAMES)
     assert len(set(abi.STATUS_NAMES.values())) == len(abi.STATUS_NAMES)
 
@@ -51,6 +52,36 @@ def test_kernels_return_the_abi_status_codes():
     bad_T = np.eye(4) * 2.0
     status = IK.solve(robot._kin, bad_T, q, s.lim, s.task, 1e-9, 1e-9, 10, 0, 0, np.empty(6 + abi.INFO))
     assert status == abi.BAD_TARGET
+
+
+def test_kernels_report_outside_limits_after_computing():
+    """OUTSIDE_LIMITS (7) comes with the result computed (that of the robot without limits); batches count rows."""
+    import dataclasses
+
+    robot = kd.load("puma560")
+    free = robot.replace(joints=tuple(dataclasses.replace(j, qlim=[-np.inf, np.inf]) for j in robot.joints))
+    lo, hi = robot.qlim
+    assert np.array_equal(robot._kin[:6, abi.QMIN], lo - 1e-9 * (hi - lo)) and np.isinf(free._kin[:6, abi.QMAX]).all()
+    K, KIN, KB = load("dynamics"), load("kinematics"), load("kinematics_batch")
+    q, z = robot.config("ready"), np.zeros(6)
+    q[1] = hi[1] + 0.1
+    for model, status in ((robot, abi.OUTSIDE_LIMITS), (free, abi.OK)):
+        outs = [np.empty((4, 4)), np.empty((6, 6)), np.empty(6), np.empty(6), np.empty((6, 6))]
+        assert KIN.fk(model._kin, q, 7, outs[0]) == status
+        assert KIN.jacobian(model._kin, q, 7, outs[1]) == status
+        assert K.rnea(model._kd, q, z + 0.3, z, outs[2]) == status
+        assert K.aba(model._kd, q, z + 0.3, z, outs[3]) == status
+        assert K.crba(model._kd, q, outs[4]) == status
+        if model is robot:
+            first = outs
+        else:
+            assert all(np.array_equal(a, b) for a, b in zip(first, outs))
+    assert K.rnea(robot._kd, np.full(6, np.nan), z, z, np.empty(6)) == abi.NOT_FINITE   # an error comes first
+    assert K.rnea(robot._kd, q, np.full(6, 1e200), z, np.empty(6)) == abi.OVERFLOW
+    Q = np.stack([robot.config("ready"), q, q, robot.config("zero")])
+    assert KB.fk(robot._kin, Q, 7, np.empty((4, 4, 4))) == 2 and KB.fk(free._kin, Q, 7, np.empty((4, 4, 4))) == 0
+    assert load("dynamics_batch").rnea(robot._kd, Q, Q * 0, Q * 0, z[:3], np.zeros((0, 6)), abi.MODEL_GRAVITY,
+                                       np.empty((4, 6))) == 2
 
 
 def test_type_codes_are_compiled_from_the_abi():

@@ -2,13 +2,13 @@
 
 Each method is the free function of the same name with the robot as its
 first argument: ``robot.jacobian(q)`` is ``kinedyn.kinematics.jacobian(robot, q)``
-(the very same function object, so a method call costs nothing extra). The
-methods a user calls with joint values first check them against the joint
-limits, once per call over the whole batch (:func:`kinedyn.model.limits.checked`:
-a :class:`~kinedyn.errors.JointLimitWarning` naming the joint and the limit):
-every ``q`` for the analyses; lists, tuples and batches for the methods that are
-one kernel call (a single 1-D array there is not checked, so that a call in a
-loop costs its kernel's time); the free functions do not check.
+(the very same function object, so a method call costs nothing extra). Joint
+values outside the joint limits get a :class:`~kinedyn.errors.JointLimitWarning`
+naming the joint and the limit, once per call over the whole batch: the
+kernels report them after computing (so the methods that are one kernel call,
+fk, jacobian, rnea, fdyn, ..., check every ``q`` at no cost, the free functions
+alike), and the analyses and ``velocity`` check first
+(:func:`kinedyn.model.limits.checked`).
 """
 
 from __future__ import annotations
@@ -53,9 +53,9 @@ class Robot(RobotModel):
         return _robot_file.write(self, path)
 
     # -- kinematics (foundation) --
-    fk = _checked(kinematics.fk)
-    fk_all = _checked(kinematics.fk_all)
-    jacobian = _checked(kinematics.jacobian)
+    fk = kinematics.fk
+    fk_all = kinematics.fk_all
+    jacobian = kinematics.jacobian
     velocity = _checked(kinematics.velocity)
     # <urdf facade>
     def to_urdf(self, path):
@@ -68,29 +68,29 @@ class Robot(RobotModel):
         return _urdf.write(self, path)
 
     # <velocity-statics facade>
-    solve_velocity = _checked(analysis.solve_velocity, every=True)
-    singularity = _checked(analysis.singularity, every=True)
+    solve_velocity = _checked(analysis.solve_velocity)
+    singularity = _checked(analysis.singularity)
     find_singularities = analysis.find_singularities
     scan_singularities = analysis.scan_singularities
-    manipulability_ellipsoid = _checked(analysis.manipulability_ellipsoid, every=True)
+    manipulability_ellipsoid = _checked(analysis.manipulability_ellipsoid)
     manipulability = analysis.manipulability          # batched metrics: one Jacobian kernel call, one stacked SVD
     singular_values = analysis.singular_values
     condition = analysis.condition
     random_q = _sampling.random_q
-    static_torques = _checked(analysis.static_torques, every=True)
-    solve_statics = _checked(analysis.solve_statics, every=True)
+    static_torques = _checked(analysis.static_torques)
+    solve_statics = _checked(analysis.solve_statics)
     # <ik facade>
     ik = kinematics.ik
     ik_all = kinematics.ik_all
     # <dynamics facade>
     jacobian_dot = kinematics.jacobian_dot
     acceleration = kinematics.acceleration
-    rnea = _checked(dynamics.rnea)
-    inertia = _checked(dynamics.inertia)
+    rnea = dynamics.rnea
+    inertia = dynamics.inertia
     coriolis = dynamics.coriolis
-    gravity_torques = _checked(dynamics.gravity_torques)
+    gravity_torques = dynamics.gravity_torques
     friction_torques = dynamics.friction_torques
-    fdyn = _checked(dynamics.fdyn)
+    fdyn = dynamics.fdyn
     composite_jacobian = dynamics.composite_jacobian
     kinetic_energy = dynamics.kinetic_energy
     potential_energy = dynamics.potential_energy

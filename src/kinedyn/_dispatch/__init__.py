@@ -20,10 +20,10 @@ Nothing here imports numba: the kernel modules load on first use (:class:`._kern
 
 from .._kernels.abi import FEXT, FEXT_SHARED, FRICTION, LOCAL, MODEL_GRAVITY  # noqa: F401 - the flag bits
 from .args import (STATUS, fext_arg, finite_result, friction_flag, gravity_arg, joint_vectors,  # noqa: F401
-                   link_code, shaped)
-from .dynamics import aba, coriolis, crba, gravity, rnea  # noqa: F401
+                   link_code, public, shaped)
+from .dynamics import coriolis, fdyn, gravity_torques, inertia, rnea  # noqa: F401
 from .kinematics import acceleration, fk, fk_all, jacobian, jacobian_dot  # noqa: F401
 
-__all__ = ["FRICTION", "FEXT", "MODEL_GRAVITY", "FEXT_SHARED", "LOCAL", "STATUS", "rnea", "aba", "gravity",
-           "crba", "coriolis", "fk", "fk_all", "jacobian", "jacobian_dot", "acceleration", "link_code",
-           "friction_flag", "gravity_arg", "fext_arg", "joint_vectors", "shaped", "finite_result"]
+__all__ = ["FRICTION", "FEXT", "MODEL_GRAVITY", "FEXT_SHARED", "LOCAL", "STATUS", "rnea", "fdyn", "gravity_torques",
+           "inertia", "coriolis", "fk", "fk_all", "jacobian", "jacobian_dot", "acceleration", "link_code",
+           "friction_flag", "gravity_arg", "fext_arg", "joint_vectors", "shaped", "finite_result", "public"]

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import inspect
+
 import numpy as np
 
 from .._kernels import Lazy
-from .._kernels.abi import FEXT, FEXT_SHARED, FRICTION, LOCAL, MODEL_GRAVITY, OK, OVERFLOW, SINGULAR, STATUS_NAMES
+from .._kernels.abi import (FEXT, FEXT_SHARED, FRICTION, LOCAL, MODEL_GRAVITY, OK, OUTSIDE_LIMITS, OVERFLOW, SINGULAR,
+                            STATUS_NAMES)
 from .._validate import as_array, as_batch, as_like, as_q
 from ..errors import ArgumentError, NonFiniteError, ShapeError
+from .limits import warn_user
 
 DYN = Lazy("dynamics")
 DYN_BATCH = Lazy("dynamics_batch")
@@ -102,11 +106,59 @@ def _overflow(what: str, inputs) -> NonFiniteError:
                           f" input is {name} (up to {size:.3g} in magnitude); use smaller values")
 
 
-def _status(what, status, inputs, robot=None, singular=None, where=""):
-    """Raise for a kernel status that is not OK (after validation only OVERFLOW and SINGULAR remain)."""
+def public(dispatch):
+    """Decorator: the public function documented by the decorated stub *is* ``dispatch`` (no call layer more).
+
+    The stub, in its public module, states the signature and the docstring; its body never runs. The
+    name is bound to ``dispatch`` itself, which takes the docstring, so ``robot.fk``,
+    ``kinedyn.kinematics.fk`` and the dispatch's fk are one function object. The two signatures must
+    agree (names, kinds and defaults), else this raises at import.
+    """
+    def bind(stub):
+        def params(fn):
+            return [(p.name, p.kind, p.default) for p in inspect.signature(fn).parameters.values()]
+
+        if params(stub) != params(dispatch):
+            raise TypeError(f"{stub.__module__}.{stub.__name__}: the stub's signature {inspect.signature(stub)}"
+                            f" is not the dispatch's {inspect.signature(dispatch)}")
+        dispatch.__doc__ = stub.__doc__
+        dispatch.__module__ = stub.__module__
+        return dispatch
+
+    return bind
+
+
+def outside(robot, q, out, depth: int = 2):
+    """``out``, after the warning that ``q`` is outside the joint limits (a kernel's ``OUTSIDE_LIMITS``).
+
+    ``depth`` (see :func:`.limits.warn_user`): 2 when the public function calls this directly.
+    """
+    warn_user(robot, q, depth)
+    return out
+
+
+def result(what, status, robot, q, out, inputs, singular=None, where="", depth: int = 2):
+    """``out`` for a kernel's ``status`` on validated input: raise for an error, warn for ``OUTSIDE_LIMITS``.
+
+    After validation only ``OVERFLOW``, ``SINGULAR`` (ABA) and ``OUTSIDE_LIMITS`` remain.
+    """
+    if status == OK:
+        return out
+    if status == OUTSIDE_LIMITS:
+        warn_user(robot, q, depth)
+        return out
     if status == SINGULAR and singular is not None:
         raise singular(robot, where)
     if status == OVERFLOW:
         raise _overflow(what, inputs)
-    if status != OK:  # validated arguments cannot be refused: a disagreement between Python and the kernels
-        raise RuntimeError(f"{what}: kernel status {status} ({STATUS.get(status, 'unknown')}) on validated input")
+    # validated arguments cannot be refused: a disagreement between Python and the kernels
+    raise RuntimeError(f"{what}: kernel status {status} ({STATUS.get(status, 'unknown')}) on validated input")
+
+
+def batch_result(what, outside_count, robot, q, out, inputs, depth: int = 2):
+    """A batched kernel's ``out`` if finite (see :func:`finite_result`), after the joint-limit warning if
+    ``outside_count`` (its return value: configurations outside their limits) is not 0."""
+    out = finite_result(what, out, inputs)
+    if outside_count:
+        warn_user(robot, q, depth)
+    return out

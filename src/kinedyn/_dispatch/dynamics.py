@@ -1,25 +1,34 @@
-"""The dispatch of the dynamics functions: rnea, fdyn (ABA), gravity torques, inertia, Coriolis matrix."""
+"""The dispatch of the dynamics functions: rnea, fdyn (ABA), gravity torques, inertia, Coriolis matrix.
+
+Each function here *is* the public one (:func:`.args.public`): ``kinedyn.dynamics.rnea`` and
+``Robot.rnea`` are this very ``rnea``, documented in its public module.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 from numpy import ndarray
 
-from .._kernels.abi import FEXT, FEXT_SHARED, FRICTION, MODEL_GRAVITY, OK, SINGULAR
-from .._validate import as_q
-from .args import DYN, DYN_BATCH, _status, fext_arg, finite_result, friction_flag, gravity_arg, joint_vectors
+from .._kernels.abi import FEXT, FEXT_SHARED, FRICTION, MODEL_GRAVITY, OK, OUTSIDE_LIMITS, SINGULAR
+from .._validate import as_choice, as_q
+from ..errors import SingularityError
+from .args import (DYN, DYN_BATCH, batch_result, fext_arg, friction_flag, gravity_arg, joint_vectors, outside,
+                   result, shaped)
+from .limits import warn_user
 
 _empty = np.empty
 _NO_GRAVITY = np.zeros(3)    # gravity=0 on the fast path; never handed out, the kernels only read it
+FDYN_METHODS = ("aba", "cholesky")
 
 
-# -- dynamics -----------------------------------------------------------------------------------------------------
+# -- rnea and aba --------------------------------------------------------------------------------------------------
 
 def _fast3(robot, with_g, with_fext, a, b, c, gravity, f_ext, friction, out) -> int:
     """The kernel status of rnea / aba with options on the fast path, or -1 when the validating path must run.
 
     Each option is passed on as it is when it is already in kernel form (the kernels check shapes and
     finiteness): ``friction`` True/False, ``gravity`` None, an ndarray or 0, ``f_ext`` None or an ndarray.
+    ``with_g`` / ``with_fext`` name the kernel entry points (attribute names of the dynamics kernels).
     """
     if a.__class__ is not ndarray or b.__class__ is not ndarray or c.__class__ is not ndarray:
         return -1
@@ -40,16 +49,19 @@ def _fast3(robot, with_g, with_fext, a, b, c, gravity, f_ext, friction, out) -> 
         return -1
     try:
         if f_ext is None:
-            return with_g(robot._kd, a, b, c, g, flags, out)
+            return getattr(DYN, with_g)(robot._kd, a, b, c, g, flags, out)
         if f_ext.__class__ is ndarray:
-            return with_fext(robot._kd, a, b, c, g, f_ext, flags | FEXT, out)
+            return getattr(DYN, with_fext)(robot._kd, a, b, c, g, f_ext, flags | FEXT, out)
     except TypeError:  # another dtype or layout: the validating path converts it
         pass
     return -1
 
 
 def _checked3(robot, what, with_fext, batch, names, a, b, c, gravity, f_ext, friction, singular=None):
-    """rnea / aba on the validating path: every argument checked once, then the single or batched kernel."""
+    """rnea / aba on the validating path: every argument checked once, then the single or batched kernel.
+
+    Called by the public function (the joint-limit warning is 3 frames up from the helpers it calls).
+    """
     flags = friction_flag(friction)
     Q, batched, (B, C) = joint_vectors(robot, a, [(b, names[1]), (c, names[2])])
     g, gflag = gravity_arg(robot, gravity)
@@ -58,55 +70,85 @@ def _checked3(robot, what, with_fext, batch, names, a, b, c, gravity, f_ext, fri
     inputs = ((names[0], Q), (names[1], B), (names[2], C), ("gravity", g), ("f_ext", F))
     if not batched:
         out = _empty(robot.n)
-        _status(what, with_fext(robot._kd, Q[0], B[0], C[0], g, F, flags & ~FEXT_SHARED, out), inputs, robot,
-                singular)
-        return out
+        status = getattr(DYN, with_fext)(robot._kd, Q[0], B[0], C[0], g, F, flags & ~FEXT_SHARED, out)
+        return result(what, status, robot, a, out, inputs, singular, depth=3)
     out = _empty(Q.shape)
-    batch = getattr(DYN_BATCH, batch)   # loaded (compiled) on the first batch only
+    kernel = getattr(DYN_BATCH, batch)   # loaded (compiled) on the first batch only
     if singular is None:
-        batch(robot._kd, Q, B, C, g, F, flags, out)
+        count = kernel(robot._kd, Q, B, C, g, F, flags, out)
     else:
         status = np.zeros(len(Q), dtype=np.int64)
-        batch(robot._kd, Q, B, C, g, F, flags, out, status)
+        count = kernel(robot._kd, Q, B, C, g, F, flags, out, status)
         bad = np.flatnonzero(status == SINGULAR)
         if len(bad):
             raise singular(robot, f" at configuration {int(bad[0])} of the batch ({len(bad)} in all)")
-    return finite_result(what, out, inputs)
+    return batch_result(what, count, robot, a, out, inputs, depth=3)
 
 
-def rnea(robot, q, qd, qdd, gravity, f_ext, friction):
-    """Inverse dynamics through the dispatch (see :func:`kinedyn.dynamics.rnea`)."""
+def rnea(robot, q, qd, qdd, gravity=None, f_ext=None, friction=True):
+    """Inverse dynamics (the public :func:`kinedyn.dynamics.rnea`)."""
     out = _empty(robot._tool_index - 1)
     if gravity is None and f_ext is None and friction is True and q.__class__ is ndarray \
             and qd.__class__ is ndarray and qdd.__class__ is ndarray:
         try:
-            if DYN.rnea(robot._kd, q, qd, qdd, out) == OK:
-                return out
+            status = DYN.rnea(robot._kd, q, qd, qdd, out)
         except TypeError:
-            pass
-    elif _fast3(robot, DYN.rnea_g, DYN.rnea_ext, q, qd, qdd, gravity, f_ext, friction, out) == OK:
+            status = -1
+    else:
+        status = _fast3(robot, "rnea_g", "rnea_ext", q, qd, qdd, gravity, f_ext, friction, out)
+    if status == OK:
         return out
-    return _checked3(robot, "rnea", DYN.rnea_ext, "rnea", ("q", "qd", "qdd"), q, qd, qdd, gravity, f_ext, friction)
+    if status == OUTSIDE_LIMITS:
+        return outside(robot, q, out)
+    return _checked3(robot, "rnea", "rnea_ext", "rnea", ("q", "qd", "qdd"), q, qd, qdd, gravity, f_ext, friction)
 
 
-def aba(robot, q, qd, tau, gravity, f_ext, friction, singular):
-    """Forward dynamics by the ABA through the dispatch (see :func:`kinedyn.dynamics.fdyn`)."""
+def _singular(robot, where: str = "") -> SingularityError:
+    return SingularityError(f"fdyn: the joint-space inertia matrix of {robot.name} is singular{where}: some joint"
+                            " moves no mass and has no rotor inertia, so its acceleration is undetermined")
+
+
+def fdyn(robot, q, qd, tau, gravity=None, f_ext=None, friction=True, method="aba"):
+    """Forward dynamics by the ABA or a Cholesky factorisation (the public :func:`kinedyn.dynamics.fdyn`)."""
     out = _empty(robot._tool_index - 1)
+    if method != "aba":
+        return _cholesky(robot, q, qd, tau, gravity, f_ext, friction, method)
     if gravity is None and f_ext is None and friction is True and q.__class__ is ndarray \
             and qd.__class__ is ndarray and tau.__class__ is ndarray:
         try:
-            if DYN.aba(robot._kd, q, qd, tau, out) == OK:
-                return out
+            status = DYN.aba(robot._kd, q, qd, tau, out)
         except TypeError:
-            pass
-    elif _fast3(robot, DYN.aba_g, DYN.aba_ext, q, qd, tau, gravity, f_ext, friction, out) == OK:
+            status = -1
+    else:
+        status = _fast3(robot, "aba_g", "aba_ext", q, qd, tau, gravity, f_ext, friction, out)
+    if status == OK:
         return out
-    return _checked3(robot, "fdyn", DYN.aba_ext, "aba", ("q", "qd", "tau"), q, qd, tau, gravity, f_ext, friction,
-                     singular)
+    if status == OUTSIDE_LIMITS:
+        return outside(robot, q, out)
+    return _checked3(robot, "fdyn", "aba_ext", "aba", ("q", "qd", "tau"), q, qd, tau, gravity, f_ext, friction,
+                     _singular)
 
 
-def gravity(robot, q, gravity=None):
-    """Gravity torques through the dispatch (see :func:`kinedyn.dynamics.gravity_torques`)."""
+def _cholesky(robot, q, qd, tau, gravity, f_ext, friction, method):
+    """``method="cholesky"``: ``qdd = M^-1 (tau - rnea(q, qd, 0))``, ``M = L L^T`` from the CRBA (a cross-check)."""
+    as_choice(method, "method", FDYN_METHODS)
+    friction_flag(friction)
+    Q, batched, (QD, TAU) = joint_vectors(robot, q, [(qd, "qd"), (tau, "tau")])
+    warn_user(robot, q, 2)   # the calls below are kinedyn's own: they do not warn
+    M = inertia(robot, Q)
+    h = rnea(robot, Q, QD, np.zeros_like(Q), gravity=gravity, f_ext=f_ext, friction=friction)
+    try:
+        L = np.linalg.cholesky(M)
+    except np.linalg.LinAlgError:
+        raise _singular(robot, " (its Cholesky factorisation failed)") from None
+    y = np.linalg.solve(L, (TAU - h)[..., None])
+    return shaped(np.linalg.solve(np.swapaxes(L, -1, -2), y)[..., 0], batched)
+
+
+# -- gravity, inertia, Coriolis -----------------------------------------------------------------------------------
+
+def gravity_torques(robot, q, gravity=None):
+    """Gravity torques (the public :func:`kinedyn.dynamics.gravity_torques`)."""
     out = _empty(robot._tool_index - 1)
     if q.__class__ is ndarray:
         try:
@@ -116,57 +158,59 @@ def gravity(robot, q, gravity=None):
                 status = DYN.gravity_with(robot._kd, q, gravity, out)
             else:
                 status = -1
+            if status == OK:
+                return out
+            if status == OUTSIDE_LIMITS:
+                return outside(robot, q, out)
         except TypeError:
-            status = -1
-        if status == OK:
-            return out
+            pass
     Q, batched = as_q(robot, q)
     g, flag = gravity_arg(robot, gravity)
     inputs = (("q", Q), ("gravity", g))
     if not batched:
         status = (DYN.gravity(robot._kd, Q[0], out) if flag & MODEL_GRAVITY
                   else DYN.gravity_with(robot._kd, Q[0], g, out))
-        _status("gravity_torques", status, inputs)
-        return out
+        return result("gravity_torques", status, robot, q, out, inputs)
     out = _empty((len(Q), robot.n))
-    DYN_BATCH.gravity(robot._kd, Q, g, flag, out)
-    return finite_result("gravity_torques", out, inputs)
+    return batch_result("gravity_torques", DYN_BATCH.gravity(robot._kd, Q, g, flag, out), robot, q, out, inputs)
 
 
-def crba(robot, q):
-    """The joint-space inertia matrix through the dispatch (see :func:`kinedyn.dynamics.inertia`)."""
+def inertia(robot, q):
+    """The joint-space inertia matrix (the public :func:`kinedyn.dynamics.inertia`)."""
     n = robot._tool_index - 1
     out = _empty((n, n))
     if q.__class__ is ndarray:
         try:
-            if DYN.crba(robot._kd, q, out) == OK:
+            status = DYN.crba(robot._kd, q, out)
+            if status == OK:
                 return out
+            if status == OUTSIDE_LIMITS:
+                return outside(robot, q, out)
         except TypeError:
             pass
     Q, batched = as_q(robot, q)
     if not batched:
-        _status("inertia", DYN.crba(robot._kd, Q[0], out), (("q", Q),))
-        return out
+        return result("inertia", DYN.crba(robot._kd, Q[0], out), robot, q, out, (("q", Q),))
     out = _empty((len(Q), n, n))
-    DYN_BATCH.crba(robot._kd, Q, out)
-    return finite_result("inertia", out, (("q", Q),))
+    return batch_result("inertia", DYN_BATCH.crba(robot._kd, Q, out), robot, q, out, (("q", Q),))
 
 
 def coriolis(robot, q, qd):
-    """The Coriolis matrix through the dispatch (see :func:`kinedyn.dynamics.coriolis`)."""
+    """The Coriolis matrix (the public :func:`kinedyn.dynamics.coriolis`)."""
     n = robot._tool_index - 1
     out = _empty((n, n))
     if q.__class__ is ndarray and qd.__class__ is ndarray:
         try:
-            if DYN.coriolis(robot._kd, q, qd, out) == OK:
+            status = DYN.coriolis(robot._kd, q, qd, out)
+            if status == OK:
                 return out
+            if status == OUTSIDE_LIMITS:
+                return outside(robot, q, out)
         except TypeError:
             pass
     Q, batched, (QD,) = joint_vectors(robot, q, [(qd, "qd")])
     inputs = (("q", Q), ("qd", QD))
     if not batched:
-        _status("coriolis", DYN.coriolis(robot._kd, Q[0], QD[0], out), inputs)
-        return out
+        return result("coriolis", DYN.coriolis(robot._kd, Q[0], QD[0], out), robot, q, out, inputs)
     out = _empty((len(Q), n, n))
-    DYN_BATCH.coriolis(robot._kd, Q, QD, out)
-    return finite_result("coriolis", out, inputs)
+    return batch_result("coriolis", DYN_BATCH.coriolis(robot._kd, Q, QD, out), robot, q, out, inputs)

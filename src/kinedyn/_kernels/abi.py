@@ -24,6 +24,8 @@ TYPE = 15       # the joint type code: REVOLUTE or PRISMATIC
 OFFSET = 16
 FLAGS = 17      # bit field: which of the shortcuts below apply
 FRAME = 18      # 12 slots: link frame in the moved joint frame
+QMIN = 30       # the joint's lower limit, padded by model.limits.MARGIN (-inf: none)
+QMAX = 31       # the joint's upper limit, padded likewise (+inf: none)
 
 ORIGIN_IDENTITY = 1
 FRAME_IDENTITY = 2
@@ -68,8 +70,10 @@ SINGULAR = 3        # the joint-space inertia matrix is singular (ABA)
 OVERFLOW = 4        # the inputs were finite, the result is not (it overflowed)
 BAD_TARGET = 5      # IK: T is not a rigid transform
 BAD_OPTION = 6      # IK: max_iter < 1, restarts < 0, seed < 0 or a tolerance <= 0
+OUTSIDE_LIMITS = 7  # computed (``out`` holds the result), but a value of q is outside its joint's limits
 STATUS_NAMES = {OK: "ok", BAD_SHAPE: "wrong shape", NOT_FINITE: "non-finite input", SINGULAR: "singular inertia",
-                OVERFLOW: "result overflowed", BAD_TARGET: "not a rigid transform", BAD_OPTION: "bad option"}
+                OVERFLOW: "result overflowed", BAD_TARGET: "not a rigid transform", BAD_OPTION: "bad option",
+                OUTSIDE_LIMITS: "q outside its limits"}
 
 # An IK output row: the n joint values, then these offsets.
 POS_ERR = 0

@@ -18,7 +18,7 @@ from numba import njit
 
 from ._compile import kernel
 from .abi import ACCELERATION_WIDTH, BAD_SHAPE, OK
-from .kinematics import check_out, check_q, compose, split_code
+from .kinematics import check_limits, check_out, check_q, compose, split_code
 from .spatial_ops import FASTMATH, check_vector, cross, cross_motion, joint_pose, next_pose, subspace
 
 
@@ -157,7 +157,7 @@ def acceleration(kin, q, qd, qdd, code, point, out):
         w = np.empty((kin.shape[0] - 2, ACCELERATION_WIDTH))
         acceleration_core(kin, q, qd, qdd, 0, 1, k, local, point[0], point[1], point[2], w, out)
         status = check_out(out)
-    return status
+    return check_limits(kin, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], int64, float64[::1], float64[:, ::1])", cache=True,
@@ -172,4 +172,4 @@ def jacobian_dot(kin, q, qd, code, point, out):
         w = np.empty((kin.shape[0] - 2, ACCELERATION_WIDTH))
         jacobian_dot_core(kin, q, qd, 0, 1, k, local, point[0], point[1], point[2], w, out.reshape(out.size))
         status = check_out(out.reshape(out.size))
-    return status
+    return check_limits(kin, q, status)

@@ -11,7 +11,8 @@ helpers and the angular-first tuple conventions are in :mod:`.spatial_ops`.
 Entry points take the packed model array ``kd`` (see :mod:`.layout`), the
 joint vectors, write into a caller-allocated ``out`` and return a status:
 0 ok, 1 wrong length, 2 non-finite input, 3 singular joint-space inertia
-(ABA), 4 a result that overflowed from finite inputs (:mod:`.layout`). Their signatures are explicit, so an argument of another dtype,
+(ABA), 4 a result that overflowed from finite inputs, 7 computed but ``q``
+outside its joint limits (:mod:`.abi`). Their signatures are explicit, so an argument of another dtype,
 layout or rank raises ``TypeError`` at once and the Python wrapper takes
 its validating path.
 
@@ -30,7 +31,7 @@ from .abi import (ABA_WIDTH, BAD_SHAPE, CORIOLIS_WIDTH, CRBA_WIDTH, FEXT, FEXT_S
                   MODEL_GRAVITY, NOT_FINITE, OK, OVERFLOW, RNEA_WIDTH, SINGULAR)
 from .articulated_body import aba_into
 from .composite_body import coriolis_into, crba_into
-from .kinematics import check_out
+from .kinematics import check_limits, check_out, outside_count
 from .newton_euler import friction_into, gravity_into, rnea_into
 from .spatial_ops import FASTMATH, check_vector_fast, check_vectors, model_gravity
 
@@ -143,7 +144,7 @@ def rnea(kd, q, qd, qdd, out):
         w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
         rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, kd, 0, FRICTION, w, out)
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
@@ -161,7 +162,7 @@ def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
         w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
         rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, fext, 0, flags, w, out)
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
@@ -180,7 +181,7 @@ def rnea_g(kd, q, qd, qdd, g, flags, out):
         w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
         rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, kd, 0, flags & ~FEXT, w, out)
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
@@ -192,7 +193,7 @@ def crba(kd, q, out):
         w = np.empty((n, CRBA_WIDTH))
         crba_into(kd, q, 0, w, out.reshape(n * n), 0)
         status = check_out(out.reshape(n * n))
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
@@ -206,7 +207,7 @@ def coriolis(kd, q, qd, out):
         w = np.empty((n, CORIOLIS_WIDTH))
         coriolis_core(kd, q, qd, 0, 1, w, out.reshape(n * n))
         status = check_out(out.reshape(n * n))
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
@@ -218,7 +219,7 @@ def gravity(kd, q, out):
         w = np.empty((kd.shape[0] - 2, GRAVITY_WIDTH))
         gravity_into(kd, q, 0, gx, gy, gz, w, out)
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
@@ -231,7 +232,7 @@ def gravity_with(kd, q, g, out):
         w = np.empty((kd.shape[0] - 2, GRAVITY_WIDTH))
         gravity_into(kd, q, 0, g[0], g[1], g[2], w, out)  # inlined: the option costs what the default does
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1])",
@@ -245,7 +246,7 @@ def aba(kd, q, qd, tau, out):
         status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, kd, FRICTION, w, out, np.empty(0, np.int64))
     if status == OK:
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
@@ -261,7 +262,7 @@ def aba_ext(kd, q, qd, tau, g, fext, flags, out):
         status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, fext, flags, w, out, np.empty(0, np.int64))
     if status == OK:
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
@@ -277,7 +278,7 @@ def aba_g(kd, q, qd, tau, g, flags, out):
         status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, kd, flags & ~FEXT, w, out, np.empty(0, np.int64))
     if status == OK:
         status = check_out(out)
-    return status
+    return check_limits(kd, q, status)
 
 
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)

@@ -6,7 +6,8 @@ chunk works in a scratch array of its own and runs the compiled core of
 :mod:`.dynamics` once for its configurations (see :mod:`.kinematics_batch`).
 ``fext`` is ``(N * n, 6)``, or ``(n, 6)`` shared by every configuration when
 ``flags & FEXT_SHARED``. The ABA twin writes a status per configuration
-into ``status`` (0 ok, 3 singular).
+into ``status`` (0 ok, 3 singular). Each returns how many configurations are
+outside their joint limits (computed all the same; :func:`.kinematics.outside_count`).
 """
 
 import numpy as np
@@ -15,6 +16,7 @@ from numba import prange
 from ._compile import kernel
 from .abi import ABA_WIDTH, CORIOLIS_WIDTH, CRBA_WIDTH, GRAVITY_WIDTH, RNEA_WIDTH
 from .dynamics import aba_core, coriolis_core, crba_core, friction_into, gravity_core, pick_gravity, rnea_core
+from .kinematics import outside_count
 from .spatial_ops import FASTMATH
 
 CHUNK = 32
@@ -26,9 +28,12 @@ def rnea(kd, Q, QD, QDD, g, fext, flags, out):
     N, n = Q.shape
     q, qd, qdd, o = Q.reshape(N * n), QD.reshape(N * n), QDD.reshape(N * n), out.reshape(N * n)
     gx, gy, gz = pick_gravity(kd, g, flags)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         w = np.empty((n, RNEA_WIDTH))
         rnea_core(kd, q, qd, qdd, c * CHUNK, min(N, (c + 1) * CHUNK), gx, gy, gz, fext, flags, w, o)
+        outside += outside_count(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True, fastmath=FASTMATH)
@@ -36,9 +41,12 @@ def crba(kd, Q, out):
     """M(q) for every row of ``Q`` into ``out`` (N, n, n)."""
     N, n = Q.shape
     q, o = Q.reshape(N * n), out.reshape(N * n * n)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         w = np.empty((n, CRBA_WIDTH))
         crba_core(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK), w, o)
+        outside += outside_count(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True, fastmath=FASTMATH)
@@ -46,9 +54,12 @@ def coriolis(kd, Q, QD, out):
     """C(q, qd) for every row of ``Q``, ``QD`` into ``out`` (N, n, n)."""
     N, n = Q.shape
     q, qd, o = Q.reshape(N * n), QD.reshape(N * n), out.reshape(N * n * n)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         w = np.empty((n, CORIOLIS_WIDTH))
         coriolis_core(kd, q, qd, c * CHUNK, min(N, (c + 1) * CHUNK), w, o)
+        outside += outside_count(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True, fastmath=FASTMATH)
@@ -57,9 +68,12 @@ def gravity(kd, Q, g, flags, out):
     N, n = Q.shape
     q, o = Q.reshape(N * n), out.reshape(N * n)
     gx, gy, gz = pick_gravity(kd, g, flags)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         w = np.empty((n, GRAVITY_WIDTH))
         gravity_core(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK), gx, gy, gz, w, o)
+        outside += outside_count(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True, fastmath=FASTMATH)
@@ -68,9 +82,12 @@ def aba(kd, Q, QD, TAU, g, fext, flags, out, status):
     N, n = Q.shape
     q, qd, tau, o = Q.reshape(N * n), QD.reshape(N * n), TAU.reshape(N * n), out.reshape(N * n)
     gx, gy, gz = pick_gravity(kd, g, flags)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         w = np.empty((n, ABA_WIDTH))
         aba_core(kd, q, qd, tau, c * CHUNK, min(N, (c + 1) * CHUNK), gx, gy, gz, fext, flags, w, o, status)
+        outside += outside_count(kd, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True, fastmath=FASTMATH)

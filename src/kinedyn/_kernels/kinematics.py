@@ -3,8 +3,9 @@
 Frames follow :mod:`kinedyn.model.joint`: link ``i``'s frame is
 ``frame_{i-1} @ origin_i @ motion_i(q_i + offset_i) @ frame_i``. The entry
 points take the packed ``kin`` array (see :mod:`.layout`), write into a
-caller-allocated ``out`` and return a status code (0 ok, 1 wrong length of
-``q``, 2 non-finite ``q``). Their signatures are explicit, so a call with
+caller-allocated ``out`` and return a status code of :mod:`.abi` (``OK``,
+``BAD_SHAPE``, ``NOT_FINITE``, ``OVERFLOW``, or ``OUTSIDE_LIMITS``: computed,
+but ``q`` is outside its joint limits). Their signatures are explicit, so a call with
 an array of another dtype, layout or rank raises ``TypeError`` at once and
 the Python wrapper takes its validating slow path.
 """
@@ -15,7 +16,7 @@ from numba import njit
 from ._cache import install as _install_cache
 from ._compile import kernel
 from .abi import (AXIS, AXIS_Z, BAD_SHAPE, FLAGS, FRAME, FRAME_IDENTITY, NOT_FINITE, OFFSET, OK, ORIGIN,
-                  ORIGIN_IDENTITY, OVERFLOW, REVOLUTE, TYPE)
+                  ORIGIN_IDENTITY, OUTSIDE_LIMITS, OVERFLOW, QMAX, QMIN, REVOLUTE, TYPE)
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -29,6 +30,30 @@ def check_q(kin, q):
         if not np.isfinite(q[i]):
             return NOT_FINITE
     return OK
+
+
+@njit(cache=True, inline="always")
+def outside_count(kin, q, j0, j1):
+    """How many configurations ``j0 <= j < j1`` of the flat ``q`` (n values each) have a value outside its
+    joint's padded limits (columns ``QMIN``, ``QMAX`` of ``kin``; the first ``KIN_WIDTH`` columns of ``kd``)."""
+    n = kin.shape[0] - 2
+    count = 0
+    for j in range(j0, j1):
+        for i in range(n):
+            x = q[j * n + i]
+            if x < kin[i, QMIN] or x > kin[i, QMAX]:
+                count += 1
+                break
+    return count
+
+
+@njit(cache=True, inline="always")
+def check_limits(kin, q, status):
+    """``OUTSIDE_LIMITS`` if ``status`` is ``OK`` (``q`` valid, the result computed and finite) and a value of
+    ``q`` is outside its joint's limits, else ``status``: the last check of an entry point, after the result."""
+    if status != OK or outside_count(kin, q, 0, 1) == 0:
+        return status
+    return OUTSIDE_LIMITS
 
 
 @njit(cache=True, inline="always")
@@ -228,7 +253,7 @@ def fk(kin, q, k, out):
             out[3, r] = 0.0
         out[3, 3] = 1.0
         status = check_out(out.reshape(16))
-    return status
+    return check_limits(kin, q, status)
 
 
 @kernel(f"int64(float64[:, ::1], {Q_RO}, float64[:, :, ::1])", cache=True)
@@ -238,7 +263,7 @@ def fk_all(kin, q, out):
     if status == OK:
         frames_into(kin, q, 0, out)
         status = check_out(out.reshape(out.size))
-    return status
+    return check_limits(kin, q, status)
 
 
 @kernel(f"int64(float64[:, ::1], {Q_RO}, int64, float64[:, ::1])", cache=True)
@@ -249,7 +274,7 @@ def jacobian(kin, q, code, out):
         k, local = split_code(code)
         jacobian_into(kin, q, 0, k, local, 0.0, 0.0, 0.0, out)
         status = check_out(out.reshape(out.size))
-    return status
+    return check_limits(kin, q, status)
 
 
 @kernel(f"int64(float64[:, ::1], {Q_RO}, int64, float64[::1], float64[:, ::1])", cache=True)
@@ -260,4 +285,4 @@ def jacobian_at(kin, q, code, point, out):
         k, local = split_code(code)
         jacobian_into(kin, q, 0, k, local, point[0], point[1], point[2], out)
         status = check_out(out.reshape(out.size))
-    return status
+    return check_limits(kin, q, status)

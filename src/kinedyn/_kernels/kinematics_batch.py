@@ -1,6 +1,7 @@
 """Batched twins of :mod:`.kinematics`: ``prange`` over chunks of configurations.
 
-The Python side validates the whole batch first, so these return nothing.
+The Python side validates the whole batch first; each returns how many configurations are outside
+their joint limits (computed all the same; see :func:`.kinematics.outside_count`).
 They compile on first call (no explicit signature) and are cached on disk.
 Each chunk works in a scratch array of its own and copies out; see
 :func:`.kinematics.pose` for why configurations are addressed by offset.
@@ -11,7 +12,7 @@ from numba import prange
 
 from ._cache import install as _install_cache
 from ._compile import kernel
-from .kinematics import frames_into, jacobian_into, pose, split_code
+from .kinematics import frames_into, jacobian_into, outside_count, pose, split_code
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -23,6 +24,7 @@ def fk(kin, Q, k, out):
     """Poses of link ``k`` for every row of ``Q`` into ``out`` (N, 4, 4)."""
     N, n = Q.shape
     q = Q.reshape(N * n)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         for j in range(c * CHUNK, min(N, (c + 1) * CHUNK)):
             T = pose(kin, q, j * n, k)
@@ -31,6 +33,8 @@ def fk(kin, Q, k, out):
                 out[j, r, 3] = T[9 + r]
                 out[j, 3, r] = 0.0
             out[j, 3, 3] = 1.0
+        outside += outside_count(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True)
@@ -38,6 +42,7 @@ def fk_all(kin, Q, out):
     """Frames 0..n for every row of ``Q`` into ``out`` (N, n + 1, 4, 4)."""
     N, n = Q.shape
     q = Q.reshape(N * n)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         scratch = np.empty((n + 1, 4, 4))
         for j in range(c * CHUNK, min(N, (c + 1) * CHUNK)):
@@ -46,6 +51,8 @@ def fk_all(kin, Q, out):
                 for r in range(4):
                     for s in range(4):
                         out[j, f, r, s] = scratch[f, r, s]
+        outside += outside_count(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside
 
 
 @kernel(cache=True, parallel=True)
@@ -55,6 +62,7 @@ def jacobian(kin, Q, code, point, out):
     m = out.shape[2]
     q = Q.reshape(N * n)
     k, local = split_code(code)
+    outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
         scratch = np.empty((6, m))
         for j in range(c * CHUNK, min(N, (c + 1) * CHUNK)):
@@ -62,3 +70,5 @@ def jacobian(kin, Q, code, point, out):
             for r in range(6):
                 for i in range(m):
                     out[j, r, i] = scratch[r, i]
+        outside += outside_count(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK))
+    return outside

@@ -7,6 +7,7 @@ import numpy as np
 from .. import _dispatch
 
 
+@_dispatch.public(_dispatch.coriolis)
 def coriolis(robot, q, qd) -> np.ndarray:
     """Coriolis and centrifugal matrix ``C(q, qd)`` (n, n), with ``Mdot - 2 C`` skew-symmetric.
 
@@ -41,4 +42,3 @@ def coriolis(robot, q, qd) -> np.ndarray:
     array([[ 0. , -0.5],
            [ 0.5,  0. ]])
     """
-    return _dispatch.coriolis(robot, q, qd)

@@ -13,18 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 from .. import _dispatch
-from .._dispatch import friction_flag, joint_vectors, shaped
-from .._validate import as_choice
-from ..errors import SingularityError
-
-METHODS = ("aba", "cholesky")
 
 
-def _singular(robot, where: str = "") -> SingularityError:
-    return SingularityError(f"fdyn: the joint-space inertia matrix of {robot.name} is singular{where}: some joint"
-                            " moves no mass and has no rotor inertia, so its acceleration is undetermined")
-
-
+@_dispatch.public(_dispatch.fdyn)
 def fdyn(robot, q, qd, tau, gravity=None, f_ext=None, friction=True, method="aba") -> np.ndarray:
     """Joint accelerations ``qdd`` produced by the torques ``tau`` at ``(q, qd)``: forward dynamics.
 
@@ -68,24 +59,3 @@ def fdyn(robot, q, qd, tau, gravity=None, f_ext=None, friction=True, method="aba
     >>> np.allclose(arm.rnea([0.0, 0.0], [0.0, 0.0], qdd), 0.0)
     True
     """
-    if method == "aba":
-        return _dispatch.aba(robot, q, qd, tau, gravity, f_ext, friction, _singular)
-    as_choice(method, "method", METHODS)
-    friction_flag(friction)
-    Q, batched, (QD, TAU) = joint_vectors(robot, q, [(qd, "qd"), (tau, "tau")])
-    return shaped(_cholesky(robot, Q, QD, TAU, gravity, f_ext, friction), batched)
-
-
-def _cholesky(robot, Q, QD, TAU, gravity, f_ext, friction) -> np.ndarray:
-    from .inertia import inertia
-    from .rnea import rnea
-
-    M = inertia(robot, Q)
-    h = rnea(robot, Q, QD, np.zeros_like(Q), gravity=gravity, f_ext=f_ext, friction=friction)
-    try:
-        L = np.linalg.cholesky(M)
-    except np.linalg.LinAlgError:
-        raise _singular(robot, " (its Cholesky factorisation failed)") from None
-    rhs = (TAU - h)[..., None]
-    y = np.linalg.solve(L, rhs)
-    return np.linalg.solve(np.swapaxes(L, -1, -2), y)[..., 0]

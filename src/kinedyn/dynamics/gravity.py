@@ -7,6 +7,7 @@ import numpy as np
 from .. import _dispatch
 
 
+@_dispatch.public(_dispatch.gravity_torques)
 def gravity_torques(robot, q, gravity=None) -> np.ndarray:
     """Joint torques ``G(q)`` that balance the weight of the links (``rnea(q, 0, 0)``).
 
@@ -31,4 +32,3 @@ def gravity_torques(robot, q, gravity=None) -> np.ndarray:
     >>> kd.load("planar2r").gravity_torques([np.pi / 2, 0.0]).round(12) + 0.0   # pointing straight up
     array([0., 0.])
     """
-    return _dispatch.gravity(robot, q, gravity)

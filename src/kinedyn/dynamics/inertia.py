@@ -7,6 +7,7 @@ import numpy as np
 from .. import _dispatch
 
 
+@_dispatch.public(_dispatch.inertia)
 def inertia(robot, q) -> np.ndarray:
     """Joint-space inertia matrix ``M(q)``, symmetric positive definite, rotor inertia included.
 
@@ -36,4 +37,3 @@ def inertia(robot, q) -> np.ndarray:
     array([[2.666667, 0.833333],
            [0.833333, 0.333333]])
     """
-    return _dispatch.crba(robot, q)

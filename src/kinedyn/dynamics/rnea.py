@@ -16,6 +16,7 @@ import numpy as np
 from .. import _dispatch
 
 
+@_dispatch.public(_dispatch.rnea)
 def rnea(robot, q, qd, qdd, gravity=None, f_ext=None, friction=True) -> np.ndarray:
     """Joint torques (forces, for prismatic joints) for the motion ``(q, qd, qdd)``: inverse dynamics.
 
@@ -55,4 +56,3 @@ def rnea(robot, q, qd, qdd, gravity=None, f_ext=None, friction=True) -> np.ndarr
     >>> arm.rnea([0.0, 0.0], [0.0, 0.0], [0.0, 0.0])
     array([19.62 ,  4.905])
     """
-    return _dispatch.rnea(robot, q, qd, qdd, gravity, f_ext, friction)

@@ -12,7 +12,7 @@ joint motion subspaces ``S_i`` and link velocities ``v_i``,
 ``Sdot_i = v_i x S_i``, and the column ``i`` of the point Jacobian,
 ``[s_u + s_w x p; s_w]``, has the derivative ``[sdot_u + sdot_w x p + s_w x v_p; sdot_w]``.
 
-Arguments go through :mod:`kinedyn._dispatch` like every other kernel call.
+Both functions are the dispatch's own (:func:`kinedyn._dispatch.public`), like every other kernel call.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ import numpy as np
 from .. import _dispatch
 
 
+@_dispatch.public(_dispatch.jacobian_dot)
 def jacobian_dot(robot, q, qd, link=None, point=None, frame="base") -> np.ndarray:
     """Time derivative ``Jdot = dJ/dt`` of the Jacobian of link ``link`` (or of a point on it).
 
@@ -53,9 +54,9 @@ def jacobian_dot(robot, q, qd, link=None, point=None, frame="base") -> np.ndarra
     >>> arm.jacobian_dot([0.0, 0.0], [1.0, 0.0])[:2] @ [1.0, 0.0]
     array([-2.,  0.])
     """
-    return _dispatch.jacobian_dot(robot, q, qd, link, point, frame)
 
 
+@_dispatch.public(_dispatch.acceleration)
 def acceleration(robot, q, qd, qdd, link=None, point=None, frame="base") -> np.ndarray:
     """Acceleration ``[a; alpha]`` of link ``link`` (or a point on it): ``J qdd + Jdot qd``.
 
@@ -82,4 +83,3 @@ def acceleration(robot, q, qd, qdd, link=None, point=None, frame="base") -> np.n
     >>> acc[:3] + 0.0                                              # centripetal: w^2 r = 2 m/s^2 towards the base
     array([-2.,  0.,  0.])
     """
-    return _dispatch.acceleration(robot, q, qd, qdd, link, point, frame)

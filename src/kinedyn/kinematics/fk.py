@@ -1,4 +1,8 @@
-"""Forward kinematics: the pose of any link, and all frames 0..n."""
+"""Forward kinematics: the pose of any link, and all frames 0..n.
+
+Each function here is the dispatch's own (:func:`kinedyn._dispatch.public`): the stub states its
+signature and documentation, the call goes straight to the kernel.
+"""
 
 from __future__ import annotations
 
@@ -7,6 +11,7 @@ import numpy as np
 from .. import _dispatch
 
 
+@_dispatch.public(_dispatch.fk)
 def fk(robot, q, link=None) -> np.ndarray:
     """Pose of frame ``link`` in the world (base) frame.
 
@@ -22,14 +27,19 @@ def fk(robot, q, link=None) -> np.ndarray:
     -------
     ndarray, shape (4, 4) or (N, 4, 4)
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (the pose is computed all the same).
+
     >>> import kinedyn as kd
     >>> arm = kd.load("planar2r")
     >>> arm.fk([0.0, np.pi / 2])[:3, 3].round(12) + 0.0
     array([1., 1., 0.])
     """
-    return _dispatch.fk(robot, q, link)
 
 
+@_dispatch.public(_dispatch.fk_all)
 def fk_all(robot, q) -> np.ndarray:
     """Frames 0..n in the world: frame 0 is the base, frame ``k`` that of link ``k``.
 
@@ -43,4 +53,3 @@ def fk_all(robot, q) -> np.ndarray:
     >>> kd.load("planar2r").fk_all([0.0, 0.0])[:, 0, 3]
     array([0., 1., 2.])
     """
-    return _dispatch.fk_all(robot, q)

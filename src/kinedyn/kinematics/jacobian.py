@@ -10,20 +10,14 @@ columns. Rows are ordered ``[v; w]``.
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 
 from .. import _dispatch
-from .._validate import as_batch, as_choice, as_like
-from ..errors import ArgumentError, SingularityError, SingularityWarning
-from .fk import fk
+from .._dispatch.kinematics import RPY_WARN_CONDITION  # noqa: F401 - above it the analytic Jacobian warns
+from .._validate import as_batch, as_like
 
 
-#: Above this amplification ``1 / |cos(pitch)|`` the analytic Jacobian warns.
-RPY_WARN_CONDITION = 1e6
-
-
+@_dispatch.public(_dispatch.jacobian)
 def jacobian(robot, q, link=None, point=None, frame="base", kind="geometric") -> np.ndarray:
     """Jacobian of link ``link`` (or of a point fixed on it) at ``q``.
 
@@ -49,19 +43,17 @@ def jacobian(robot, q, link=None, point=None, frame="base", kind="geometric") ->
     ndarray, shape (6, k) or (N, 6, k)
         ``k = min(link, n)`` columns: joints after the link do not move it.
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (the Jacobian is computed all the same).
+
     >>> import kinedyn as kd
     >>> arm = kd.load("planar2r")
     >>> arm.jacobian([0.0, 0.0])[:2]          # stretched out: the lecture's singular pose
     array([[0., 0.],
            [2., 1.]])
     """
-    out = _dispatch.jacobian(robot, q, link, point, frame)
-    if kind == "geometric":
-        return out
-    as_choice(kind, "kind", ("geometric", "analytic"))
-    if frame != "base":
-        raise ArgumentError("frame: the analytic Jacobian is defined in the base frame only, got frame='end'")
-    return _to_analytic(out, fk(robot, q, link))
 
 
 def rpy_rate_matrix(rpy) -> np.ndarray:
@@ -84,31 +76,6 @@ def rpy_rate_matrix(rpy) -> np.ndarray:
                   np.stack([sy * cp, cy, z], -1),
                   np.stack([-sp, z, o], -1)], -2)
     return E if batched else E[0]
-
-
-def _to_analytic(J: np.ndarray, T: np.ndarray) -> np.ndarray:
-    """``[I 0; 0 E^-1] J`` with ``E`` at the roll-pitch-yaw angles of ``T``."""
-    R = T[..., :3, :3]
-    cp = np.hypot(R[..., 0, 0], R[..., 1, 0])
-    sp = -R[..., 2, 0]
-    yaw = np.arctan2(R[..., 1, 0], R[..., 0, 0])
-    cy, sy = np.cos(yaw), np.sin(yaw)
-    worst = float(np.min(cp))
-    if worst < 1e-12:
-        where = "" if cp.ndim == 0 else f" (configuration {int(np.argmin(cp))} of the batch)"
-        raise SingularityError("kind='analytic': roll-pitch-yaw rates do not exist at pitch = ±90°"
-                               f" (gimbal lock){where}; use the geometric Jacobian there")
-    if 1.0 / worst > RPY_WARN_CONDITION:
-        warnings.warn(f"kind='analytic': pitch is within {worst:.2g} rad of ±90°; roll and yaw rates are"
-                      f" amplified {1.0 / worst:.2g}x (representation singularity)", SingularityWarning,
-                      stacklevel=3)
-    Einv = np.zeros(cp.shape + (3, 3))
-    Einv[..., 0, 0], Einv[..., 0, 1] = cy / cp, sy / cp
-    Einv[..., 1, 0], Einv[..., 1, 1] = -sy, cy
-    Einv[..., 2, 0], Einv[..., 2, 1], Einv[..., 2, 2] = cy * sp / cp, sy * sp / cp, 1.0
-    out = J.copy()
-    out[..., 3:, :] = Einv @ J[..., 3:, :]
-    return out
 
 
 def velocity(robot, q, qd, link=None, point=None, frame="base") -> np.ndarray:

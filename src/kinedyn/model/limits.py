@@ -1,114 +1,25 @@
-"""Joint values against the joint limits: one vectorised check, a warning that names the joint and the limit.
+"""Joint values against the joint limits: a warning that names the joint and the limit.
 
-The check runs once per call of a ``Robot`` method (and once per ``--q`` on the
-command line), over the whole batch at once; the free functions and the
-kernels never pay for it, nor does a single configuration passed as a 1-D
-numpy array to a method that is one kernel call (fk, jacobian, rnea, ...: see
-:func:`checked`). The analyses (singularity, solve_velocity, statics) check every ``q``.
+Every kernel compares ``q`` with the model's padded limits after computing its result, so the functions
+and methods that are one kernel call (fk, jacobian, rnea, fdyn, ...) warn for every ``q`` (single, list
+or batch) at no cost (:mod:`kinedyn._dispatch.limits`, re-exported here). The ``Robot`` methods that are
+not one kernel call (the analyses: singularity, solve_velocity, statics; velocity) check every ``q`` once
+per call over the whole batch (:func:`checked`), and so does the command line, once per ``--q``.
 """
 
 from __future__ import annotations
 
 import sys
-import warnings
 
 import numpy as np
 
-#: Values within this fraction of the joint's range (at least 1e-9 rad or m) of a limit count as inside:
-#: a limit written back and read again, a solver's last bit.
-MARGIN = 1e-9
+from .._dispatch.limits import (MARGIN, limit_message, outside_limits, padded_limits,  # noqa: F401 - re-exported
+                                warn_outside_limits)
 
-
-def outside_limits(robot, q) -> tuple[int, int, int] | None:
-    """``(configurations outside, first such row, its first joint outside)`` for ``q`` (n,) or (N, n), or None.
-
-    Anything that is not an array of ``robot.n`` finite numbers is not checked (None): the
-    function called next reports bad input in its own words.
-
-    >>> import kinedyn as kd
-    >>> outside_limits(kd.load("puma560"), [0, 90, 0, 0, 0, 0])
-    (1, 0, 1)
-    """
-    try:
-        Q = np.asarray(q)
-        if Q.dtype.kind not in "fiu":  # booleans, complex, strings, dates: the function refuses them by name
-            return None
-        Q = np.asarray(Q, dtype=float)
-    except (TypeError, ValueError, OverflowError):
-        return None
-    if Q.ndim not in (1, 2) or Q.shape[-1] != robot.n or Q.size == 0 or not np.isfinite(Q).all():
-        return None
-    lo, hi = robot.qlim
-    pad = MARGIN * np.maximum(1.0, np.where(np.isfinite(hi - lo), hi - lo, 0.0))
-    bad = (Q < lo - pad) | (Q > hi + pad)
-    if not bad.any():
-        return None
-    bad = bad.reshape(-1, robot.n)
-    rows = np.flatnonzero(bad.any(axis=1))
-    return int(len(rows)), int(rows[0]), int(np.flatnonzero(bad[rows[0]])[0])
-
-
-def limit_message(robot, q, name: str = "q", deg: bool = False) -> str | None:
-    """The sentence of :class:`~kinedyn.errors.JointLimitWarning` for ``q``, or None when every value is inside.
-
-    ``deg``: the values were given in degrees (``--deg``); the message shows them so.
-
-    >>> import kinedyn as kd
-    >>> print(limit_message(kd.load("puma560"), [0, 90, 0, 0, 0, 0]))     # doctest: +NORMALIZE_WHITESPACE
-    q: joint 2 (shoulder) = 90 rad is outside its limits [-0.7854, 3.927] rad; kinedyn takes radians
-    (degrees? np.radians(q), or --deg on the command line)
-    """
-    found = outside_limits(robot, q)
-    if found is None:
-        return None
-    count, row, j = found
-    Q = np.asarray(q, dtype=float).reshape(-1, robot.n)
-    joint = robot.joints[j]
-    lo, hi = joint.qlim
-    revolute = joint.type == "R"
-    value = Q[row, j]
-    if deg and revolute:
-        shown, limits, unit = np.degrees(value), np.degrees([lo, hi]), "deg"
-    else:
-        shown, limits, unit = value, np.array([lo, hi]), "rad" if revolute else "m"
-    where = f"{name}[{row}]" if Q.shape[0] > 1 else name
-    text = (f"{where}: joint {j + 1} ({joint.name}) = {shown:.4g} {unit} is outside its limits"
-            f" [{limits[0]:.4g}, {limits[1]:.4g}] {unit}")
-    if count > 1:
-        text += f" ({count} of {Q.shape[0]} configurations are outside)"
-    if revolute and not deg and abs(value) > 2 * np.pi:
-        text += "; kinedyn takes radians (degrees? np.radians(q), or --deg on the command line)"
-    return text
-
-
-def warn_outside_limits(robot, q, name: str = "q", deg: bool = False, stacklevel: int = 3) -> bool:
-    """Warn (:class:`~kinedyn.errors.JointLimitWarning`) if ``q`` has a value outside its joint's limits.
-
-    Returns whether it warned. The computation goes on with the values given.
-    """
-    text = limit_message(robot, q, name, deg)
-    if text is None:
-        return False
-    from ..errors import JointLimitWarning
-
-    warnings.warn(text, JointLimitWarning, stacklevel=stacklevel)
-    return True
-
-
-#: Per robot (by identity, the last few robots used): its padded limits as lists and arrays.
-_LIMITS: dict = {}
-
-
-def _padded_limits(robot):
-    entry = _LIMITS.get(id(robot))
-    if entry is None or entry[0] is not robot:
-        lo, hi = robot.qlim
-        pad = MARGIN * np.maximum(1.0, np.where(np.isfinite(hi - lo), hi - lo, 0.0))
-        lo, hi = lo - pad, hi + pad
-        if len(_LIMITS) >= 64:
-            _LIMITS.clear()
-        entry = _LIMITS[id(robot)] = (robot, lo.tolist(), hi.tolist(), lo, hi)
-    return entry
+def _limit_lists(robot):
+    """The padded limits as lists and arrays, kept in the model's own cache (``robot._cached``)."""
+    lo, hi = padded_limits(*robot.qlim)
+    return lo.tolist(), hi.tolist(), lo, hi
 
 
 def inside_limits(robot, q) -> bool:
@@ -117,7 +28,7 @@ def inside_limits(robot, q) -> bool:
     About a microsecond for one configuration (plain Python on the values), one vectorised
     comparison for a batch.
     """
-    _, lo, hi, lo_arr, hi_arr = _padded_limits(robot)
+    lo, hi, lo_arr, hi_arr = robot._cached("padded_limits", _limit_lists)
     if isinstance(q, np.ndarray):
         if q.ndim != 1:
             if q.ndim != 2 or q.shape[1] != len(lo):
@@ -138,24 +49,19 @@ def inside_limits(robot, q) -> bool:
     return True
 
 
-def checked(function, every: bool = False):
-    """``function(robot, q, ...)`` as a ``Robot`` method that first checks ``q`` against the limits.
+def checked(function):
+    """``function(robot, q, ...)`` as a ``Robot`` method that first checks every ``q`` against the limits.
 
-    Calls from inside kinedyn are not checked (its algorithms step outside limits on purpose,
-    e.g. a simulation or a search); a configuration name is not checked (it is the robot's own).
-    ``every=False`` (the methods over one kernel call: fk, jacobian, rnea, ...): a single
-    configuration given as a 1-D numpy array is not checked either, so that a call in a loop
-    costs what its kernel costs (the plain-Python check is about 1 µs, as much as the kernel);
-    lists, tuples and batches are checked. ``every=True`` (the analyses): every ``q`` is.
+    For the methods that are not one kernel call (the analyses, velocity): the kernels report ``q``
+    outside the limits themselves, but these call them from inside kinedyn, which is not warned about.
+    Calls from inside kinedyn are not checked here either (its algorithms step outside limits on
+    purpose, e.g. a simulation or a search); a configuration name is not checked (it is the robot's own).
     """
     import functools
 
-    ndarray = np.ndarray
-
     @functools.wraps(function)
     def method(self, q, *args, **kwargs):
-        if (every or q.__class__ is not ndarray or q.ndim != 1) and not isinstance(q, str) \
-                and not inside_limits(self, q) \
+        if not isinstance(q, str) and not inside_limits(self, q) \
                 and not sys._getframe(1).f_globals.get("__name__", "").startswith("kinedyn."):
             warn_outside_limits(self, q, stacklevel=3)
         return function(self, q, *args, **kwargs)

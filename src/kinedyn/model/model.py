@@ -17,6 +17,7 @@ from .._kernels import abi as L
 from .._rows import ALL_ROWS, parse_rows, row_labels
 from ..errors import ArgumentError, ModelError
 from .joint import Joint, Link, _check_bound, _check_transform, _frozen_array
+from .limits import padded_limits
 
 __all__ = ["RobotModel"]
 
@@ -29,7 +30,7 @@ def _pack_transform(row: np.ndarray, start: int, T: np.ndarray) -> None:
 
 
 def compile_kinematics(joints, base, tool) -> np.ndarray:
-    """Pack joint placements, axes, types and offsets into the ``kin`` array."""
+    """Pack joint placements, axes, types, offsets and padded limits into the ``kin`` array."""
     n = len(joints)
     kin = np.zeros((n + 2, L.KIN_WIDTH))
     for i, j in enumerate(joints):
@@ -40,6 +41,7 @@ def compile_kinematics(joints, base, tool) -> np.ndarray:
                              f" (expected one of {', '.join(L.TYPE_CODES)})")
         kin[i, L.TYPE] = L.TYPE_CODES[j.type]
         kin[i, L.OFFSET] = j.offset
+        kin[i, L.QMIN], kin[i, L.QMAX] = padded_limits(*j.qlim)  # the kernels report q outside them (OUTSIDE_LIMITS)
         _pack_transform(kin[i], L.FRAME, j.frame)
         flags = 0
         if np.array_equal(j.origin, np.eye(4)):
