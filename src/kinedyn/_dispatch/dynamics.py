@@ -23,35 +23,44 @@ FDYN_METHODS = ("aba", "cholesky")
 
 # -- rnea and aba --------------------------------------------------------------------------------------------------
 
-def _fast3(robot, with_g, with_fext, a, b, c, gravity, f_ext, friction, out) -> int:
+#: The option entry points of rnea and aba (attribute names of the dynamics kernels), by what is passed:
+#: friction only (model gravity), gravity, external wrenches (model gravity), gravity and external wrenches.
+RNEA_OPTIONS = ("rnea_flags", "rnea_g", "rnea_fext", "rnea_ext")
+ABA_OPTIONS = ("aba_flags", "aba_g", "aba_fext", "aba_ext")
+
+
+def _fast3(robot, kernels, a, b, c, gravity, f_ext, friction, out) -> int:
     """The kernel status of rnea / aba with options on the fast path, or -1 when the validating path must run.
 
     Each option is passed on as it is when it is already in kernel form (the kernels check shapes and
-    finiteness): ``friction`` True/False, ``gravity`` None, an ndarray or 0, ``f_ext`` None or an ndarray.
-    ``with_g`` / ``with_fext`` name the kernel entry points (attribute names of the dynamics kernels).
+    finiteness): ``friction`` True/False, ``gravity`` None, an ndarray or 0, ``f_ext`` None or an ndarray;
+    each combination goes to the entry point of ``kernels`` (:data:`RNEA_OPTIONS`) with the fewest arrays.
     """
-    if a.__class__ is not ndarray or b.__class__ is not ndarray or c.__class__ is not ndarray:
-        return -1
     if friction is True:
         flags = FRICTION
     elif friction is False:
         flags = 0
     else:
         return -1
-    if gravity is None:
-        g = robot._zero3
-        flags |= MODEL_GRAVITY
-    elif gravity.__class__ is ndarray:
-        g = gravity
-    elif gravity.__class__ in (int, float) and gravity == 0:
-        g = _NO_GRAVITY
-    else:
+    if a.__class__ is not ndarray or b.__class__ is not ndarray or c.__class__ is not ndarray:
         return -1
     try:
+        if gravity is None:
+            if f_ext is None:
+                return getattr(DYN, kernels[0])(robot._kd, a, b, c, flags, out)
+            if f_ext.__class__ is ndarray:
+                return getattr(DYN, kernels[2])(robot._kd, a, b, c, f_ext, flags, out)
+            return -1
+        if gravity.__class__ is ndarray:
+            g = gravity
+        elif gravity.__class__ in (int, float) and gravity == 0:
+            g = _NO_GRAVITY
+        else:
+            return -1
         if f_ext is None:
-            return getattr(DYN, with_g)(robot._kd, a, b, c, g, flags, out)
+            return getattr(DYN, kernels[1])(robot._kd, a, b, c, g, flags, out)
         if f_ext.__class__ is ndarray:
-            return getattr(DYN, with_fext)(robot._kd, a, b, c, g, f_ext, flags | FEXT, out)
+            return getattr(DYN, kernels[3])(robot._kd, a, b, c, g, f_ext, flags | FEXT, out)
     except TypeError:  # another dtype or layout: the validating path converts it
         pass
     return -1
@@ -95,7 +104,7 @@ def rnea(robot, q, qd, qdd, gravity=None, f_ext=None, friction=True):
         except TypeError:
             status = -1
     else:
-        status = _fast3(robot, "rnea_g", "rnea_ext", q, qd, qdd, gravity, f_ext, friction, out)
+        status = _fast3(robot, RNEA_OPTIONS, q, qd, qdd, gravity, f_ext, friction, out)
     if status == OK:
         return out
     if status == OUTSIDE_LIMITS:
@@ -120,7 +129,7 @@ def fdyn(robot, q, qd, tau, gravity=None, f_ext=None, friction=True, method="aba
         except TypeError:
             status = -1
     else:
-        status = _fast3(robot, "aba_g", "aba_ext", q, qd, tau, gravity, f_ext, friction, out)
+        status = _fast3(robot, ABA_OPTIONS, q, qd, tau, gravity, f_ext, friction, out)
     if status == OK:
         return out
     if status == OUTSIDE_LIMITS:

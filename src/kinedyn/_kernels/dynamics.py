@@ -281,6 +281,81 @@ def aba_g(kd, q, qd, tau, g, flags, out):
     return check_limits(kd, q, status)
 
 
+# Options at the default's array count or one more: passing an array costs about 0.1 µs, more than an
+# option's own work, so ``friction=`` alone takes only an int more than the default and ``f_ext=`` alone
+# (model gravity) one array more, like ``gravity=`` (:func:`rnea_g`, :func:`aba_g`).
+
+@njit(cache=True, inline="always")
+def check_fext(kd, fext):
+    """Status of the external wrenches: shape (n, 6), finite."""
+    if fext.shape[0] != kd.shape[0] - 2 or fext.shape[1] != 6:
+        return BAD_SHAPE
+    t = 0.0
+    for i in range(fext.shape[0]):
+        for r in range(6):
+            t += fext[i, r] - fext[i, r]
+    return OK if t == 0.0 else NOT_FINITE
+
+
+@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+        cache=True, fastmath=FASTMATH)
+def rnea_flags(kd, q, qd, qdd, flags, out):
+    """RNEA with the model's gravity and the ``FRICTION`` bit of ``flags``, no external wrenches."""
+    status = check3(kd, q, qd, qdd)
+    if status == OK:
+        gx, gy, gz = model_gravity(kd)
+        w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
+        rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, kd, 0, flags & FRICTION, w, out)
+        status = check_out(out)
+    return check_limits(kd, q, status)
+
+
+@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
+        cache=True, fastmath=FASTMATH)
+def rnea_fext(kd, q, qd, qdd, fext, flags, out):
+    """RNEA with the model's gravity, the external wrenches ``fext`` (n, 6) and the ``FRICTION`` bit of ``flags``."""
+    status = check3(kd, q, qd, qdd)
+    if status == OK:
+        status = check_fext(kd, fext)
+    if status == OK:
+        gx, gy, gz = model_gravity(kd)
+        w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
+        rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, fext, 0, (flags & FRICTION) | FEXT, w, out)
+        status = check_out(out)
+    return check_limits(kd, q, status)
+
+
+@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+        cache=True, fastmath=FASTMATH)
+def aba_flags(kd, q, qd, tau, flags, out):
+    """ABA with the model's gravity and the ``FRICTION`` bit of ``flags``, no external wrenches."""
+    status = check3(kd, q, qd, tau)
+    if status == OK:
+        gx, gy, gz = model_gravity(kd)
+        w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
+        status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, kd, flags & FRICTION, w, out, np.empty(0, np.int64))
+    if status == OK:
+        status = check_out(out)
+    return check_limits(kd, q, status)
+
+
+@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
+        cache=True, fastmath=FASTMATH)
+def aba_fext(kd, q, qd, tau, fext, flags, out):
+    """ABA with the model's gravity, the external wrenches ``fext`` (n, 6) and the ``FRICTION`` bit of ``flags``."""
+    status = check3(kd, q, qd, tau)
+    if status == OK:
+        status = check_fext(kd, fext)
+    if status == OK:
+        gx, gy, gz = model_gravity(kd)
+        w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
+        status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, fext, (flags & FRICTION) | FEXT, w, out,
+                          np.empty(0, np.int64))
+    if status == OK:
+        status = check_out(out)
+    return check_limits(kd, q, status)
+
+
 @kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def joint_friction(kd, qd, out):
     """Joint-side friction torques for the rates ``qd`` into ``out`` (n,)."""
