@@ -67,9 +67,6 @@ def bench_robot(name: str, N: int, rng) -> list:
     rows = []
     cases = [
         ("fk", lambda: robot.fk(q), min(per_call(pin_fk), per_call(pin_fk_frames)), robot.fk, pin_fk),
-        # the free function: what robot.fk costs without its joint-limit check (kinedyn.model.limits)
-        ("fk, free function", lambda: kd.kinematics.fk(robot, q), min(per_call(pin_fk), per_call(pin_fk_frames)),
-         lambda Q: kd.kinematics.fk(robot, Q), pin_fk),
         ("jacobian", lambda: robot.jacobian(q), per_call(pin_jac), robot.jacobian, pin_jac),
         ("jacobian end", lambda: robot.jacobian(q, frame="end"), per_call(lambda: pin_jac(q, pin.LOCAL)),
          lambda Q: robot.jacobian(Q, frame="end"), lambda q: pin_jac(q, pin.LOCAL)),
@@ -81,6 +78,29 @@ def bench_robot(name: str, N: int, rng) -> list:
         t_loop = once(lambda: [peer_one(x) for x in Q[:m]], repeat=2) / m
         rows.append([name, label, us(t_ours), us(peer), f"{t_ours / peer:.2f}", us(t_batch), us(t_loop),
                      f"{t_loop / t_batch:.1f}", f"{diff:.1e}"])
+    return rows, floor(robot, q, min(per_call(pin_fk), per_call(pin_fk_frames)))
+
+
+def floor(robot, q, t_pin: float) -> list:
+    """What any fk called from Python costs at least: crossing into numba with fk's arguments, the kernel."""
+    from numba import njit
+
+    from kinedyn._dispatch.args import KIN
+
+    robot.fk(q)                                    # binds the compiled kernel on the dispatch's namespace
+    kernel, kin, k, out = KIN.fk, robot._kin, robot.n + 1, np.empty((4, 4))
+
+    @njit("int64(float64[:, ::1], Array(float64, 1, 'C', readonly=True), int64, float64[:, ::1])")
+    def nothing(kin, q, k, out):                   # fk's signature, no work
+        return 0
+
+    rows = []
+    for label, fn in (("numba call, empty kernel, fk's arguments", lambda: nothing(kin, q, k, out)),
+                      ("fk kernel, result array given", lambda: kernel(kin, q, k, out)),
+                      ("fk kernel + np.empty((4, 4))", lambda: kernel(kin, q, k, np.empty((4, 4)))),
+                      ("robot.fk", lambda: robot.fk(q))):
+        t = per_call(fn)
+        rows.append([robot.name, label, us(t), f"{t / t_pin:.2f}"])
     return rows
 
 
@@ -111,12 +131,15 @@ def main() -> None:
 
     rng = np.random.default_rng(0)
     print(f"machine: {machine()}; peer: Pinocchio {pin.__version__}\n")
-    rows = []
+    rows, floors = [], []
     for name in ROBOTS:
-        rows += bench_robot(name, args.n, rng)
+        more, low = bench_robot(name, args.n, rng)
+        rows, floors = rows + more, floors + low
     print(table(rows, ["robot", "function", "kinedyn µs", "pinocchio µs", "ratio", f"kinedyn batch µs/cfg (N={args.n})",
                        "pinocchio loop µs/cfg", "loop/batch", "max |diff|"]))
     print("\nratio = kinedyn per call / Pinocchio per call (target <= 1.0); loop/batch: target >= 5\n")
+    print(table(floors, ["robot", "the floor of fk from Python", "µs", "/ Pinocchio fk"]))
+    print("\nrobot.fk is one Python frame over the kernel: the rest is numba's call and the result's allocation\n")
     print(table(cold_start(), ["cold start", "seconds"]))
 
 

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import past_the_limits
 
 import kinedyn as kd
 import kinedyn.viz as viz
@@ -90,10 +91,11 @@ def test_puma_ik_solutions_eight_labelled_panels():
     wanted = {f"shoulder {s}, elbow {e}\nwrist {w}" for s, e, w in
               itertools.product(("left", "right"), ("up", "down"), ("flip", "no-flip"))}
     assert {"\n".join(t.splitlines()[:2]) for t in titles} == wanted
-    for s in p.solutions:      # unchecked fk: some of the 8 branches are outside the Puma's limits
-        np.testing.assert_allclose(kd.kinematics.fk(puma, s.q), T, atol=1e-9)
-    # flip pairs have the same links but frame 4 turned round: its z (joint 5's axis) reverses
-    F = np.array([kd.kinematics.fk_all(puma, s.q)[4] for s in p.solutions])
+    with past_the_limits():    # some of the 8 branches are outside the Puma's limits
+        for s in p.solutions:
+            np.testing.assert_allclose(kd.kinematics.fk(puma, s.q), T, atol=1e-9)
+        # flip pairs have the same links but frame 4 turned round: its z (joint 5's axis) reverses
+        F = np.array([kd.kinematics.fk_all(puma, s.q)[4] for s in p.solutions])
     for a, b in zip(F[0::2], F[1::2]):
         assert a[:3, 2] @ b[:3, 2] == pytest.approx(-1.0, abs=1e-9)
 

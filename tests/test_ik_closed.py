@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import random_q
+from conftest import past_the_limits, random_q
 
 import kinedyn as kd
 from kinedyn import errors, spatial
@@ -24,7 +24,8 @@ def reproduces(robot, q, T, mask, tol=1e-9):
     from scipy.spatial.transform import Rotation
 
     w = parse_mask(mask)[0] > 0
-    F = kd.kinematics.fk(robot, q)    # unchecked: the closed form returns branches outside the limits too
+    with past_the_limits():            # the closed form returns branches outside the limits too
+        F = kd.kinematics.fk(robot, q)
     dp = (T[:3, 3] - F[:3, 3])[w[:3]]
     rv = Rotation.from_matrix(T[:3, :3] @ F[:3, :3].T).as_rotvec()[w[3:]]
     return bool(np.all(np.abs(dp) <= tol) and np.all(np.abs(rv) <= tol))
@@ -73,7 +74,8 @@ def test_puma_labels_match_the_geometry():
     sols = puma.ik_all(T)
     assert len({s.label for s in sols}) == 8
     for s in sols:
-        F = kd.kinematics.fk_all(puma, s.q)       # unchecked: some branches are outside the limits
+        with past_the_limits():                   # some branches are outside the limits
+            F = kd.kinematics.fk_all(puma, s.q)
         shoulder, elbow, wrist = F[1][:3, 3], F[2][:3, 3], F[4][:3, 3]
         reach = (wrist - shoulder) @ F[1][:3, 0]
         assert ("shoulder right" in s.label) == (reach > 0)
@@ -124,7 +126,8 @@ def test_puma_wrist_singularity_frees_one_joint(rng):
     for q5, moves in ((0.0, (1.0, -1.0)), (np.pi, (1.0, 1.0))):
         q = puma.configs["nominal"].copy()
         q[3], q[4], q[5] = 0.3, q5, -0.7
-        T = kd.kinematics.fk(puma, q)             # unchecked: q5 = 180 deg is past the Puma's wrist limit
+        with past_the_limits():                   # q5 = 180 deg is past the Puma's wrist limit
+            T = kd.kinematics.fk(puma, q)
         sols = puma.ik_all(T)
         single = [s for s in sols if s.free_joint]
         assert single and all(s.free_joint == 4 and "free" in s.note for s in single)

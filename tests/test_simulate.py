@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from conftest import past_the_limits
 
 import kinedyn as kd
 from kinedyn import errors
@@ -43,7 +44,8 @@ def test_motion_obeys_the_equation_of_motion():
     """The sampled q, qd, qdd, tau satisfy tau = rnea(q, qd, qdd), and qdd is the derivative of qd."""
     scara = kd.load("scara")
     sim = kd.simulate(scara, "ready", [0.2, -0.1, 0.0, 0.5], 0.5, torque=lambda t, q, qd: [0.5 * np.sin(t), 0, 9.81, 0])
-    tau = kd.dynamics.rnea(scara, sim.q, sim.qd, sim.qdd)   # unchecked: nothing stops the quill at its stroke
+    with past_the_limits():                                  # nothing stops the quill at its stroke
+        tau = kd.dynamics.rnea(scara, sim.q, sim.qd, sim.qdd)
     np.testing.assert_allclose(tau, sim.tau, atol=1e-9)
     np.testing.assert_allclose(np.gradient(sim.qd, sim.t, axis=0)[5:-5], sim.qdd[5:-5], atol=2e-3)
 

@@ -4,7 +4,7 @@ import json
 
 import numpy as np
 import pytest
-from conftest import random_q
+from conftest import past_the_limits, random_q
 
 import kinedyn as kd
 from kinedyn.analysis import parse_rows, solve_velocity
@@ -26,7 +26,8 @@ def fd_jacobian(robot, q, h=1e-6):
     for j in range(robot.n):
         e = np.zeros(robot.n)
         e[j] = h
-        Tp, Tm = kd.kinematics.fk(robot, q + e), kd.kinematics.fk(robot, q - e)   # unchecked: may step past a limit
+        with past_the_limits():                                    # a step may go past a limit
+            Tp, Tm = kd.kinematics.fk(robot, q + e), kd.kinematics.fk(robot, q - e)
         v = (Tp[:3, 3] - Tm[:3, 3]) / (2 * h)
         dR = (Tp[:3, :3] - Tm[:3, :3]) / (2 * h)
         W = dR @ robot.fk(q)[:3, :3].T
