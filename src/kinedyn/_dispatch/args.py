@@ -121,8 +121,8 @@ def public(dispatch):
         if params(stub) != params(dispatch):
             raise TypeError(f"{stub.__module__}.{stub.__name__}: the stub's signature {inspect.signature(stub)}"
                             f" is not the dispatch's {inspect.signature(dispatch)}")
-        dispatch.__doc__ = stub.__doc__
-        dispatch.__module__ = stub.__module__
+        dispatch.__doc__, dispatch.__module__ = stub.__doc__, stub.__module__
+        dispatch.__annotations__ = dict(stub.__annotations__)
         return dispatch
 
     return bind
