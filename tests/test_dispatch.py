@@ -32,8 +32,8 @@ def test_options_on_the_fast_path_equal_the_validating_path(ur5):
     q, qd, qdd, rng = _state(ur5)
     g, F, p = rng.normal(size=3) * 9, rng.normal(size=(ur5.n, 6)), rng.normal(size=3) * 0.1
     L = [list(x) for x in (q, qd, qdd)]
-    for opts in ({"friction": False}, {"gravity": g}, {"gravity": 0}, {"f_ext": F},
-                 {"gravity": g, "f_ext": F, "friction": False}):
+    for opts in ({"friction": False}, {"gravity": g}, {"gravity": 0}, {"f_ext": F}, {"f_ext": F, "friction": False},
+                 {"gravity": g, "friction": False}, {"gravity": g, "f_ext": F, "friction": False}):
         slow = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in opts.items()}
         assert np.allclose(ur5.rnea(q, qd, qdd, **opts), ur5.rnea(*L, **slow), rtol=0, atol=1e-12), opts
         assert np.allclose(ur5.fdyn(q, qd, qdd, **opts), ur5.fdyn(*L, **slow), rtol=0, atol=1e-10), opts
