@@ -8,8 +8,7 @@ from kinedyn import spatial
 from kinedyn._kernels import load
 
 load("dynamics")
-from kinedyn._kernels.kinematics import compose  # noqa: E402
-from kinedyn._kernels.spatial_ops import FASTMATH, compose_fast, sincos  # noqa: E402
+from kinedyn._kernels.pose_ops import FASTMATH, compose, compose_fast, sincos  # noqa: E402
 
 
 @njit(fastmath=FASTMATH)

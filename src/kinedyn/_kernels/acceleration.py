@@ -19,7 +19,9 @@ from numba import njit
 from ._compile import kernel
 from .abi import ACCELERATION_WIDTH, BAD_SHAPE, OK
 from .kinematics import check_out, check_q, compose, split_code
-from .spatial_ops import FASTMATH, check_vector, cross, cross_motion, joint_pose, next_pose, subspace
+from .joint_model import joint_pose, next_pose, subspace
+from .pose_ops import KIN_RO
+from .spatial_ops import FASTMATH, check_vector, cross, cross_motion
 
 
 @njit(cache=True, inline="always")
@@ -122,9 +124,9 @@ def jacobian_dot_into(kin, q, qd, off, k, local, px0, py0, pz0, w, out, oo):
 
 # Compiled cores shared by the entry points and the batched twins (explicit signatures: one copy each).
 # They run the configurations j0 <= j < j1 of the flat arrays (a batched twin calls them once per chunk).
-CORE_ACCELERATION = ("void(float64[:, ::1], float64[::1], float64[::1], float64[::1], int64, int64, int64, int64,"
+CORE_ACCELERATION = (f"void({KIN_RO}, float64[::1], float64[::1], float64[::1], int64, int64, int64, int64,"
                      " float64, float64, float64, float64[:, ::1], float64[::1])")
-CORE_JACOBIAN_DOT = ("void(float64[:, ::1], float64[::1], float64[::1], int64, int64, int64, int64, float64, float64,"
+CORE_JACOBIAN_DOT = (f"void({KIN_RO}, float64[::1], float64[::1], int64, int64, int64, int64, float64, float64,"
                      " float64, float64[:, ::1], float64[::1])")
 
 
@@ -143,7 +145,7 @@ def jacobian_dot_core(kin, q, qd, j0, j1, k, local, px0, py0, pz0, w, out):
         jacobian_dot_into(kin, q, qd, j * n, k, local, px0, py0, pz0, w, out, j * 6 * m)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], int64, float64[::1], float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], int64, float64[::1], float64[::1])",
         cache=True, fastmath=FASTMATH)
 def acceleration(kin, q, qd, qdd, code, point, out):
     """``[a; alpha]`` (6,) of a point fixed on link ``k``; returns a status."""
@@ -160,7 +162,7 @@ def acceleration(kin, q, qd, qdd, code, point, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], int64, float64[::1], float64[:, ::1])", cache=True,
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], int64, float64[::1], float64[:, ::1])", cache=True,
         fastmath=FASTMATH)
 def jacobian_dot(kin, q, qd, code, point, out):
     """``Jdot`` (6, min(k, n)) of a point fixed on link ``k``; returns a status."""

@@ -7,8 +7,9 @@ inertias are full 6x6 matrices in the scratch rows.
 from numba import njit
 
 from .abi import OK, SINGULAR  # SINGULAR: the status code of a singular inertia matrix
+from .joint_model import joint_pose, next_pose, subspace
 from .spatial_ops import (FEXT, FRICTION, armature, base_pose, body_inertia, cross_force, cross_motion, friction,
-                          inertia_times, joint_pose, next_pose, subspace, wrench_at_origin)
+                          inertia_times, wrench_at_origin)
 
 #: A joint whose articulated inertia ``D_i`` is below this fraction of the trace of ``IA_i`` is singular.
 SINGULAR_RATIO = 1e-13

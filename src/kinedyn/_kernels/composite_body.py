@@ -8,8 +8,8 @@ matrix (Echeandia & Wensing 2021). See :mod:`.spatial_ops` for the tuples.
 
 from numba import njit
 
-from .spatial_ops import (armature, base_pose, body_inertia, cross, cross_motion, inertia_times, joint_pose,
-                          next_pose, subspace)
+from .joint_model import joint_pose, next_pose, subspace
+from .spatial_ops import armature, base_pose, body_inertia, cross, cross_motion, inertia_times
 
 # CRBA, Featherstone Table 6.2 (base coordinates): IC_i = sum_{k >= i} I_k,  F = IC_i S_i,  H_ji = S_j . F (j <= i)
 

@@ -32,6 +32,7 @@ from .articulated_body import aba_into
 from .composite_body import coriolis_into, crba_into
 from .kinematics import check_out
 from .newton_euler import friction_into, gravity_into, rnea_into
+from .pose_ops import KIN_RO
 from .spatial_ops import FASTMATH, check_vector_fast, check_vectors, model_gravity
 
 DEFAULT = FRICTION | MODEL_GRAVITY
@@ -47,12 +48,14 @@ __all__ = ["SINGULAR", "OVERFLOW", "FRICTION", "FEXT", "MODEL_GRAVITY", "FEXT_SH
 # caller (0, a constant flag) converts to int64 instead of compiling another copy.
 
 M2, V1 = "float64[:, ::1]", "float64[::1]"
-CORE_RNEA = f"void({M2}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {M2}, int64, {M2}, {V1})"
-CORE_ABA = (f"int64({M2}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {M2}, int64, {M2}, {V1},"
-            " int64[::1])")
-CORE_CRBA = f"void({M2}, {V1}, int64, int64, {M2}, {V1})"
-CORE_CORIOLIS = f"void({M2}, {V1}, {V1}, int64, int64, {M2}, {V1})"
-CORE_GRAVITY = f"void({M2}, {V1}, int64, int64, float64, float64, float64, {M2}, {V1})"
+FEXT_RO = KIN_RO    # the wrenches: read-only too, so a default entry can pass the model array in their place
+CORE_RNEA = (f"void({KIN_RO}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {FEXT_RO}, int64, {M2},"
+             f" {V1})")
+CORE_ABA = (f"int64({KIN_RO}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {FEXT_RO}, int64, {M2},"
+            f" {V1}, int64[::1])")
+CORE_CRBA = f"void({KIN_RO}, {V1}, int64, int64, {M2}, {V1})"
+CORE_CORIOLIS = f"void({KIN_RO}, {V1}, {V1}, int64, int64, {M2}, {V1})"
+CORE_GRAVITY = f"void({KIN_RO}, {V1}, int64, int64, float64, float64, float64, {M2}, {V1})"
 
 
 @njit(cache=True, inline="always")
@@ -133,7 +136,7 @@ def pick_gravity(kd, g, flags):
     return g[0], g[1], g[2]
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea(kd, q, qd, qdd, out):
     """tau = M qdd + C qd + G + friction (model gravity, no external wrenches) into ``out`` (n,)."""
@@ -146,7 +149,7 @@ def rnea(kd, q, qd, qdd, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
         " float64[::1])", cache=True, fastmath=FASTMATH)
 def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
     """RNEA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``).
@@ -164,7 +167,7 @@ def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_g(kd, q, qd, qdd, g, flags, out):
     """RNEA with the ``FRICTION`` / ``MODEL_GRAVITY`` flags and gravity ``g``, no external wrenches.
@@ -183,7 +186,7 @@ def rnea_g(kd, q, qd, qdd, g, flags, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
 def crba(kd, q, out):
     """Joint-space inertia matrix M(q) (with armature) into ``out`` (n, n)."""
     status = check_vector_fast(kd, q)
@@ -195,7 +198,7 @@ def crba(kd, q, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
 def coriolis(kd, q, qd, out):
     """Christoffel-consistent Coriolis matrix C(q, qd) into ``out`` (n, n)."""
     status = check_vector_fast(kd, q)
@@ -209,7 +212,7 @@ def coriolis(kd, q, qd, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def gravity(kd, q, out):
     """Gravity torques G(q) for the model's gravity into ``out`` (n,)."""
     status = check_vector_fast(kd, q)
@@ -221,7 +224,7 @@ def gravity(kd, q, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def gravity_with(kd, q, g, out):
     """Gravity torques G(q) for the gravity vector ``g`` into ``out`` (n,)."""
     status = check_vector_fast(kd, q)
@@ -234,7 +237,7 @@ def gravity_with(kd, q, g, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba(kd, q, qd, tau, out):
     """qdd from tau (model gravity, friction, no external wrenches) into ``out`` (n,)."""
@@ -248,7 +251,7 @@ def aba(kd, q, qd, tau, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
         " float64[::1])", cache=True, fastmath=FASTMATH)
 def aba_ext(kd, q, qd, tau, g, fext, flags, out):
     """ABA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``)."""
@@ -264,7 +267,7 @@ def aba_ext(kd, q, qd, tau, g, fext, flags, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_g(kd, q, qd, tau, g, flags, out):
     """ABA with the ``FRICTION`` / ``MODEL_GRAVITY`` flags and gravity ``g``, no external wrenches."""
@@ -280,7 +283,7 @@ def aba_g(kd, q, qd, tau, g, flags, out):
     return status
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def joint_friction(kd, qd, out):
     """Joint-side friction torques for the rates ``qd`` into ``out`` (n,)."""
     status = check_vector_fast(kd, qd)

@@ -44,6 +44,7 @@ from .ik_step import (HI, LIM_ROWS, LIMIT_HI, LIMIT_LO, LO, SAMPLE_HI, SAMPLE_LO
                       jacobian_columns, masked_norms, rigid_status, uniform, weighted_energy)
 from .kinematics import check_q
 from .abi import BAD_SHAPE, OK
+from .pose_ops import KIN_RO
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -69,7 +70,7 @@ TWO_PI = 2.0 * np.pi
 
 # Explicit, with int64 offsets: ``solve`` passes literal zeros, which would otherwise compile a second copy
 # of this (the largest) kernel beside the one ``solve_path`` and ``solve_batch`` use.
-SOLVE_ONE = ("void(float64[:, ::1], float64[::1], int64, float64[::1], int64, float64[:, ::1], float64[::1], float64,"
+SOLVE_ONE = (f"void({KIN_RO}, float64[::1], int64, float64[::1], int64, float64[:, ::1], float64[::1], float64,"
              " float64, int64, int64, int64, float64[::1], int64, float64[:, ::1], boolean[:, ::1])")
 
 
@@ -247,7 +248,7 @@ def scratch(n):
     return np.empty((24 + 2 * n, n)), np.empty((2, n), dtype=np.bool_)
 
 
-@kernel("int64(float64[:, ::1], float64[:, ::1], float64[::1], float64[:, ::1], float64[::1], float64, float64,"
+@kernel(f"int64({KIN_RO}, float64[:, ::1], float64[::1], float64[:, ::1], float64[::1], float64, float64,"
         " int64, int64, int64, float64[::1])", cache=True)
 def solve(kin, T, q0, lim, w, tol_p, tol_r, max_iter, restarts, seed, out):
     """Solve for one target ``T`` (4, 4) from ``q0``; the row goes to ``out`` (n + INFO,). Returns a status."""

@@ -10,8 +10,9 @@ from numba import njit
 
 from ._cache import install as _install_cache
 from ._compile import kernel
-from .kinematics import compose, joint_frame, link_frame, read_pose
-from .abi import AXIS, NOT_FINITE, OK, REVOLUTE, TYPE
+from .abi import NOT_FINITE, OK
+from .joint_model import joint_axis, joint_pose, next_pose, point_column
+from .pose_ops import compose, read_pose
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -82,28 +83,19 @@ def pose_axes(kin, q, Z):
     n = kin.shape[0] - 2
     T = read_pose(kin, n, 0)
     for i in range(n):
-        F = joint_frame(kin, i, T)
-        ax, ay, az = kin[i, AXIS], kin[i, AXIS + 1], kin[i, AXIS + 2]
+        F = joint_pose(kin, i, T)
         Z[0, i], Z[1, i], Z[2, i] = F[9], F[10], F[11]
-        Z[3, i] = F[0] * ax + F[1] * ay + F[2] * az
-        Z[4, i] = F[3] * ax + F[4] * ay + F[5] * az
-        Z[5, i] = F[6] * ax + F[7] * ay + F[8] * az
-        T = link_frame(kin, i, F, q[i])
+        Z[3, i], Z[4, i], Z[5, i] = joint_axis(kin, i, F)
+        T = next_pose(kin, i, F, q[i])
     return compose(T, kin, n + 1, 0)
 
 
 @njit(cache=True, inline="always")
 def jacobian_columns(kin, Z, px, py, pz, J):
-    """The tool Jacobian ``[z x (p - o); z]`` (revolute) or ``[z; 0]`` (prismatic) from ``Z`` into ``J``."""
+    """The tool Jacobian from ``Z`` into ``J``: column ``i`` is the joint model's :func:`.point_column` at ``p``."""
     for i in range(kin.shape[0] - 2):
-        zx, zy, zz = Z[3, i], Z[4, i], Z[5, i]
-        if kin[i, TYPE] == REVOLUTE:
-            dx, dy, dz = px - Z[0, i], py - Z[1, i], pz - Z[2, i]
-            J[0, i], J[1, i], J[2, i] = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
-            J[3, i], J[4, i], J[5, i] = zx, zy, zz
-        else:
-            J[0, i], J[1, i], J[2, i] = zx, zy, zz
-            J[3, i], J[4, i], J[5, i] = 0.0, 0.0, 0.0
+        J[0, i], J[1, i], J[2, i], J[3, i], J[4, i], J[5, i] = point_column(
+            kin, i, Z[3, i], Z[4, i], Z[5, i], Z[0, i], Z[1, i], Z[2, i], px, py, pz)
 
 
 @kernel(cache=True)

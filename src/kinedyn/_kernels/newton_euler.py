@@ -9,8 +9,9 @@ Cores address a configuration in flat arrays by offset (``off``).
 
 from numba import njit
 
+from .joint_model import joint_pose, next_pose, subspace
 from .spatial_ops import (FEXT, FRICTION, armature, base_pose, body_com, body_force, cross, cross_motion, friction,
-                          joint_pose, next_pose, subspace, wrench_at_origin)
+                          wrench_at_origin)
 from .abi import KD_DYN
 
 # RNEA, Featherstone Table 5.1 (base coordinates):

@@ -44,6 +44,7 @@ from ._compile import kernel
 from .dynamics import check3, check_ext, pick_gravity
 from .abi import BAD_SHAPE, OK, REGRESSOR_LINK, REGRESSOR_WIDTH
 from .newton_euler import forward_step
+from .pose_ops import KIN_RO
 from .spatial_ops import FASTMATH, FRICTION, base_pose, cross, model_gravity
 
 WIDTH = 27
@@ -51,7 +52,7 @@ P = REGRESSOR_WIDTH
 L = REGRESSOR_LINK
 
 M2, V1 = "float64[:, ::1]", "float64[::1]"
-CORE = f"void({M2}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, int64, {M2}, {V1})"
+CORE = f"void({KIN_RO}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, int64, {M2}, {V1})"
 
 
 @njit(cache=True, inline="always")
@@ -141,7 +142,7 @@ def regressor_core(kd, q, qd, qdd, j0, j1, gx, gy, gz, flags, w, out):
         regressor_into(kd, q, qd, qdd, j * n, gx, gy, gz, flags, w, out, j * size)
 
 
-@kernel(f"int64({M2}, {V1}, {V1}, {V1}, {M2})", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, {V1}, {V1}, {V1}, {M2})", cache=True, fastmath=FASTMATH)
 def regressor_default(kd, q, qd, qdd, out):
     """``Y`` (n, 14 n) of one configuration into ``out``: the model's gravity, with friction."""
     status = check3(kd, q, qd, qdd)
@@ -155,7 +156,7 @@ def regressor_default(kd, q, qd, qdd, out):
     return status
 
 
-@kernel(f"int64({M2}, {V1}, {V1}, {V1}, {V1}, int64, {M2})", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, {V1}, {V1}, {V1}, {V1}, int64, {M2})", cache=True, fastmath=FASTMATH)
 def regressor(kd, q, qd, qdd, g, flags, out):
     """``Y`` (n, 14 n) of one configuration into ``out``; gravity ``g`` unless ``flags & MODEL_GRAVITY``."""
     status = check3(kd, q, qd, qdd)

@@ -18,48 +18,8 @@ inertias (CRBA).
 import numpy as np
 from numba import njit
 
-from ._compile import kernel
-
-#: LLVM fast-math flags of the dynamics kernels: fused multiply-adds ("contract"), no distinction of -0.0
-#: ("nsz"), reciprocals ("arcp"). NaN and infinity keep their meaning (no "nnan"/"ninf"), so the
-#: finiteness checks still work, and nothing is reassociated ("reassoc"), so sums keep their order.
-FASTMATH = {"contract", "nsz", "arcp"}
-
-from .kinematics import compose, move, read_pose
-from .abi import (ARMATURE, AXIS, AXIS_Z, COM, COULOMB_NEG, COULOMB_POS, FLAGS, FRAME, FRAME_IDENTITY, GRAVITY,
-                  INERTIA, KD_DYN, MASS, OFFSET, ORIGIN, ORIGIN_IDENTITY, REVOLUTE, TYPE, VISCOUS)
-
-
-# sin and cos of a joint angle from one range reduction: x = k pi/2 + r with |r| <= pi/4 (Cody–Waite, pi/2 in
-# three parts, exact products for |k| < 2^20), then the Taylor series of sin r and cos r to r^15 and r^16
-# (truncation below 1e-16 on |r| <= pi/4). Within 2 ulp of libm (tests/test_spatial_ops.py) and about
-# four times faster than libm's sincos call, which matters: every joint of every kernel needs both.
-_PIO2_HI = 1.57079632673412561417e+00       # first 33 bits of pi/2
-_PIO2_MID = 6.07710050630396597660e-11      # next 33 bits
-_PIO2_LO = 2.02226624879595063154e-21       # the rest
-_TWO_OVER_PI = 6.36619772367581382433e-01
-
-
-@njit(cache=True, inline="always")
-def sincos(x):
-    """``(sin x, cos x)``; arguments beyond ``|x| < 1e5`` (and NaN, inf) go to libm."""
-    if not abs(x) < 1.0e5:
-        return np.sin(x), np.cos(x)
-    k = np.floor(x * _TWO_OVER_PI + 0.5)
-    r = ((x - k * _PIO2_HI) - k * _PIO2_MID) - k * _PIO2_LO
-    z = r * r
-    s = r + r * z * (-1.0 / 6.0 + z * (1.0 / 120.0 + z * (-1.0 / 5040.0 + z * (1.0 / 362880.0 + z * (
-        -1.0 / 39916800.0 + z * (1.0 / 6227020800.0 + z * (-1.0 / 1307674368000.0)))))))
-    c = 1.0 - 0.5 * z + z * z * (1.0 / 24.0 + z * (-1.0 / 720.0 + z * (1.0 / 40320.0 + z * (-1.0 / 3628800.0 + z * (
-        1.0 / 479001600.0 + z * (-1.0 / 87178291200.0 + z * (1.0 / 20922789888000.0)))))))
-    quadrant = int(k) & 3
-    sin_x = c if quadrant & 1 else s
-    cos_x = s if quadrant & 1 else c
-    if quadrant == 1 or quadrant == 2:
-        cos_x = -cos_x
-    if quadrant >= 2:
-        sin_x = -sin_x
-    return sin_x, cos_x
+from .abi import ARMATURE, COM, COULOMB_NEG, COULOMB_POS, GRAVITY, INERTIA, KD_DYN, MASS, VISCOUS
+from .pose_ops import FASTMATH, read_pose  # noqa: F401 - FASTMATH: the dynamics kernels' flags, defined once
 
 
 # ``flags`` bits of the dynamics entry points (see :mod:`.dynamics`).
@@ -77,90 +37,6 @@ def model_gravity(kd):
 def cross(ax, ay, az, bx, by, bz):
     """``a x b`` of two 3-vectors given as scalars."""
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-
-
-@njit(cache=True, inline="always")
-def subspace(kd, i, J):
-    """Motion subspace ``S_i`` (6-tuple, angular first, world) of joint ``i`` from its frame ``J``.
-
-    Revolute: ``(z, p x z)`` for the axis ``z`` through the point ``p``;
-    prismatic: ``(0, z)``.
-    """
-    if int(kd[i, FLAGS]) & AXIS_Z:
-        zx, zy, zz = J[2], J[5], J[8]
-    else:
-        ax, ay, az = kd[i, AXIS], kd[i, AXIS + 1], kd[i, AXIS + 2]
-        zx = J[0] * ax + J[1] * ay + J[2] * az
-        zy = J[3] * ax + J[4] * ay + J[5] * az
-        zz = J[6] * ax + J[7] * ay + J[8] * az
-    if kd[i, TYPE] == REVOLUTE:
-        px, py, pz = J[9], J[10], J[11]
-        return zx, zy, zz, py * zz - pz * zy, pz * zx - px * zz, px * zy - py * zx
-    return 0.0, 0.0, 0.0, zx, zy, zz
-
-
-@njit(cache=True, inline="always")
-def compose_fast(T, kd, i, s):
-    """``T @ B`` for the 12-slot transform ``B`` at ``kd[i, s:]``, short when ``B`` rotates about x only.
-
-    DH placements are ``Rx(alpha)`` plus a translation (standard DH: the link
-    frame; modified DH: the joint origin), so ``x`` is kept and only ``y``,
-    ``z`` turn: 36 instead of 63 operations. The test is exact (``B``'s first
-    row and column must be ``[1, 0, 0]``), so every other transform takes the
-    general product.
-    """
-    if (kd[i, s] == 1.0 and kd[i, s + 1] == 0.0 and kd[i, s + 2] == 0.0 and kd[i, s + 3] == 0.0
-            and kd[i, s + 6] == 0.0):
-        a00, a01, a02, a10, a11, a12, a20, a21, a22, ax, ay, az = T
-        c, sn = kd[i, s + 4], kd[i, s + 7]        # Rx(alpha): r11 = cos, r21 = sin
-        bx, by, bz = kd[i, s + 9], kd[i, s + 10], kd[i, s + 11]
-        return (a00, a01 * c + a02 * sn, a02 * c - a01 * sn,
-                a10, a11 * c + a12 * sn, a12 * c - a11 * sn,
-                a20, a21 * c + a22 * sn, a22 * c - a21 * sn,
-                ax + a00 * bx + a01 * by + a02 * bz, ay + a10 * bx + a11 * by + a12 * bz,
-                az + a20 * bx + a21 * by + a22 * bz)
-    return compose_general(T, kd, i, s)
-
-
-@kernel("UniTuple(float64, 12)(UniTuple(float64, 12), float64[:, ::1], int64, int64)", cache=True, fastmath=FASTMATH)
-def compose_general(T, kd, i, s):
-    """:func:`kinematics.compose` as a compiled function: the rare general placement costs a call, not code size."""
-    return compose(T, kd, i, s)
-
-
-@njit(cache=True, inline="always")
-def joint_pose(kd, i, T):
-    """World pose of joint ``i``'s frame from link ``i``'s world pose ``T`` (as ``kinematics.joint_frame``)."""
-    if int(kd[i, FLAGS]) & ORIGIN_IDENTITY:
-        return T
-    return compose_fast(T, kd, i, ORIGIN)
-
-
-@njit(cache=True, inline="always")
-def turn(T, kd, i, qi):
-    """``kinematics.move`` with its z-axis revolute case inline and the other cases behind a call (code size)."""
-    if kd[i, TYPE] == REVOLUTE and int(kd[i, FLAGS]) & AXIS_Z:
-        r00, r01, r02, r10, r11, r12, r20, r21, r22, px, py, pz = T
-        s, c = sincos(qi + kd[i, OFFSET])
-        return (c * r00 + s * r01, c * r01 - s * r00, r02,
-                c * r10 + s * r11, c * r11 - s * r10, r12,
-                c * r20 + s * r21, c * r21 - s * r20, r22, px, py, pz)
-    return move_general(T, kd, i, qi)
-
-
-@kernel("UniTuple(float64, 12)(UniTuple(float64, 12), float64[:, ::1], int64, float64)", cache=True, fastmath=FASTMATH)
-def move_general(T, kd, i, qi):
-    """:func:`kinematics.move` as a compiled function (prismatic joints and axes other than z)."""
-    return move(T, kd, i, qi)
-
-
-@njit(cache=True, inline="always")
-def next_pose(kd, i, J, qi):
-    """World pose of link ``i + 1`` from joint ``i``'s frame ``J`` (as ``kinematics.link_frame``)."""
-    M = turn(J, kd, i, qi)
-    if int(kd[i, FLAGS]) & FRAME_IDENTITY:
-        return M
-    return compose_fast(M, kd, i, FRAME)
 
 
 @njit(cache=True, inline="always")
