@@ -19,38 +19,28 @@ from numba import njit
 from ._compile import kernel
 from .abi import ACCELERATION_WIDTH, BAD_SHAPE, OK
 from .kinematics import check_out, check_q, compose, split_code
-from .joint_model import joint_pose, next_pose, subspace
 from .pose_ops import KIN_RO
-from .spatial_ops import FASTMATH, check_vector, cross, cross_motion
+from .spatial_ops import FASTMATH, base_pose, check_vector, cross, cross_motion, store
+from .sweep import ZERO6, forward_step
+
+
+# Scratch columns (abi.ACCELERATION_WIDTH per joint): S_i, Sdot_i.
+S_COL = 0
+SDOT_COL = 6
 
 
 @njit(cache=True, inline="always")
 def chain_to(kin, q, qd, qdd, off, k, w, use_qdd):
-    """Walk to link ``k``: pose of the link, its spatial velocity and (if ``use_qdd``) acceleration.
+    """Walk to link ``k`` (:func:`.sweep.forward_step`, no gravity): its pose, velocity, acceleration (if ``use_qdd``).
 
-    Stores ``S_i`` and ``Sdot_i`` of joints ``i < min(k, n)`` in ``w[i, 0:12]``.
+    Stores ``S_i`` and ``Sdot_i = v_i x S_i`` of joints ``i < min(k, n)`` in the scratch rows.
     """
     n = kin.shape[0] - 2
-    T = (kin[n, 0], kin[n, 1], kin[n, 2], kin[n, 3], kin[n, 4], kin[n, 5],
-         kin[n, 6], kin[n, 7], kin[n, 8], kin[n, 9], kin[n, 10], kin[n, 11])
-    v = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    a = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    T, v, a = base_pose(kin), ZERO6, ZERO6
     for i in range(min(k, n)):
-        J = joint_pose(kin, i, T)
-        S = subspace(kin, i, J)
-        T = next_pose(kin, i, J, q[off + i])
-        qdi = qd[off + i]
-        v = (v[0] + S[0] * qdi, v[1] + S[1] * qdi, v[2] + S[2] * qdi,
-             v[3] + S[3] * qdi, v[4] + S[4] * qdi, v[5] + S[5] * qdi)
-        Sd = cross_motion(v, S)
-        for r in range(6):
-            w[i, r] = S[r]
-            w[i, 6 + r] = Sd[r]
-        if use_qdd:
-            qddi = qdd[off + i]
-            a = (a[0] + S[0] * qddi + Sd[0] * qdi, a[1] + S[1] * qddi + Sd[1] * qdi,
-                 a[2] + S[2] * qddi + Sd[2] * qdi, a[3] + S[3] * qddi + Sd[3] * qdi,
-                 a[4] + S[4] * qddi + Sd[4] * qdi, a[5] + S[5] * qddi + Sd[5] * qdi)
+        S, T, v, a = forward_step(kin, i, T, v, a, q[off + i], qd[off + i], qdd[off + i] if use_qdd else 0.0)
+        store(w, i, S_COL, S)
+        store(w, i, SDOT_COL, cross_motion(v, S))
     if k > n:
         T = compose(T, kin, n + 1, 0)
     return T, v, a
@@ -102,14 +92,14 @@ def jacobian_dot_into(kin, q, qd, off, k, local, px0, py0, pz0, w, out, oo):
     c0, c1, c2 = cross(wx, wy, wz, px, py, pz)
     vx, vy, vz = v[3] + c0, v[4] + c1, v[5] + c2
     for i in range(m):
-        sx, sy, sz = w[i, 0], w[i, 1], w[i, 2]
-        tx, ty, tz = w[i, 6], w[i, 7], w[i, 8]
+        sx, sy, sz = w[i, S_COL], w[i, S_COL + 1], w[i, S_COL + 2]
+        tx, ty, tz = w[i, SDOT_COL], w[i, SDOT_COL + 1], w[i, SDOT_COL + 2]
         d0, d1, d2 = cross(tx, ty, tz, px, py, pz)
         e0, e1, e2 = cross(sx, sy, sz, vx, vy, vz)
-        lx, ly, lz = w[i, 9] + d0 + e0, w[i, 10] + d1 + e1, w[i, 11] + d2 + e2
+        lx, ly, lz = w[i, SDOT_COL + 3] + d0 + e0, w[i, SDOT_COL + 4] + d1 + e1, w[i, SDOT_COL + 5] + d2 + e2
         if local:
             f0, f1, f2 = cross(sx, sy, sz, px, py, pz)
-            jx, jy, jz = w[i, 3] + f0, w[i, 4] + f1, w[i, 5] + f2
+            jx, jy, jz = w[i, S_COL + 3] + f0, w[i, S_COL + 4] + f1, w[i, S_COL + 5] + f2
             g0, g1, g2 = cross(wx, wy, wz, jx, jy, jz)
             h0, h1, h2 = cross(wx, wy, wz, sx, sy, sz)
             lx, ly, lz = to_local(T, lx - g0, ly - g1, lz - g2)

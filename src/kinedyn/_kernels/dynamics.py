@@ -5,13 +5,16 @@ Dynamics Algorithms*, Springer 2008 — a forward pass down the chain and a
 backward pass up it — with every spatial quantity in **world (base)
 coordinates**: :mod:`.newton_euler` (RNEA, Table 5.1; gravity; friction),
 :mod:`.composite_body` (CRBA, Table 6.2; the Coriolis matrix of Echeandia &
-Wensing 2021) and :mod:`.articulated_body` (ABA, Table 7.1). The spatial
-helpers and the angular-first tuple conventions are in :mod:`.spatial_ops`.
+Wensing 2021) and :mod:`.articulated_body` (ABA, Table 7.1), all on the
+forward sweep of :mod:`.sweep` over the joint model of :mod:`.joint_model`.
+The spatial helpers and the angular-first tuple conventions are in
+:mod:`.spatial_ops`.
 
-Entry points take the packed model array ``kd`` (see :mod:`.layout`), the
-joint vectors, write into a caller-allocated ``out`` and return a status:
-0 ok, 1 wrong length, 2 non-finite input, 3 singular joint-space inertia
-(ABA), 4 a result that overflowed from finite inputs (:mod:`.layout`). Their signatures are explicit, so an argument of another dtype,
+Entry points take the packed model array ``kd`` (see :mod:`.abi`; read-only,
+``KIN_RO``), the joint vectors, write into a caller-allocated ``out`` and
+return a status (:mod:`.abi`): 0 ok, 1 wrong length, 2 non-finite input,
+3 singular joint-space inertia (ABA), 4 a result that overflowed from finite
+inputs. Their signatures are explicit, so an argument of another dtype,
 layout or rank raises ``TypeError`` at once and the Python wrapper takes
 its validating path.
 

@@ -1,102 +1,81 @@
 """Recursive Newton–Euler: inverse dynamics, gravity torques and joint friction of one configuration.
 
-R. Featherstone, *Rigid Body Dynamics Algorithms*, Springer 2008, Table 5.1,
-in base coordinates (see :mod:`.spatial_ops` for the angular-first 6-tuples):
-the link-to-link transforms are identities, so the forward pass adds the
-joint terms and the backward pass is a running sum of the link forces.
-Cores address a configuration in flat arrays by offset (``off``).
+R. Featherstone, *Rigid Body Dynamics Algorithms*, Springer 2008, Table 5.1
+(spatial_v2's ``ID.m``), in base coordinates (see :mod:`.spatial_ops` for
+the angular-first 6-tuples): the link-to-link transforms are identities, so
+the forward pass is :func:`.sweep.forward_step` and the backward pass a
+running sum of the link forces. Cores address a configuration in flat
+arrays by offset (``off``).
+
+    forward:   S_i, v_i, a_i = forward_step          a_0 = -g
+               f_i = I_i a_i + v_i x* I_i v_i - f_ext_i
+    backward:  F = sum_{k >= i} f_k,   tau_i = S_i . F  (+ armature qdd_i + friction)
 """
 
 from numba import njit
 
-from .joint_model import joint_pose, next_pose, subspace
-from .spatial_ops import (FEXT, FRICTION, armature, base_pose, body_com, body_force, cross, cross_motion, friction,
-                          wrench_at_origin)
-from .abi import KD_DYN
+from ._cache import install as _install_cache
+from .abi import COM, KD_DYN, MASS
+from .spatial_ops import (FEXT, FRICTION, add6, armature, base_pose, body_com, body_force, cross, dot6, friction,
+                          load6, store, sub6, wrench_at_origin)
+from .sweep import ZERO6, base_acceleration, forward_step, joint_step
 
-# RNEA, Featherstone Table 5.1 (base coordinates):
-#   v_i = v_{i-1} + S_i qd_i,   a_i = a_{i-1} + S_i qdd_i + v_i x S_i qd_i,   a_0 = -g
-#   f_i = I_i a_i + v_i x* I_i v_i - f_ext_i,   tau_i = S_i . sum_{k >= i} f_k  (+ armature qdd + friction)
+_install_cache()  # before any @njit(cache=True): see _cache
 
-@njit(cache=True, inline="always")
-def forward_step(kd, i, T, v, a, qi, qdi, qddi):
-    """One step of the forward pass: ``(S_i, T_i, v_i, a_i)`` from link ``i - 1``'s pose ``T``, ``v``, ``a``.
-
-    The sweep shared by :func:`rnea_into` and the regressor kernel
-    (:mod:`.regressor`): ``S_i`` the joint's motion subspace, ``T_i`` link
-    ``i``'s world pose, ``v_i = v_{i-1} + S_i qd_i`` and
-    ``a_i = a_{i-1} + S_i qdd_i + v_i x S_i qd_i`` (world coordinates).
-    """
-    J = joint_pose(kd, i, T)
-    S = subspace(kd, i, J)
-    T = next_pose(kd, i, J, qi)
-    vJ = (S[0] * qdi, S[1] * qdi, S[2] * qdi, S[3] * qdi, S[4] * qdi, S[5] * qdi)
-    v = (v[0] + vJ[0], v[1] + vJ[1], v[2] + vJ[2], v[3] + vJ[3], v[4] + vJ[4], v[5] + vJ[5])
-    c = cross_motion(v, vJ)
-    a = (a[0] + S[0] * qddi + c[0], a[1] + S[1] * qddi + c[1], a[2] + S[2] * qddi + c[2],
-         a[3] + S[3] * qddi + c[3], a[4] + S[4] * qddi + c[4], a[5] + S[5] * qddi + c[5])
-    return S, T, v, a
+# Scratch columns of RNEA (abi.RNEA_WIDTH per joint): S_i, then the link force f_i.
+S_COL = 0
+F_COL = 6
 
 
 @njit(cache=True, inline="always")
 def rnea_into(kd, q, qd, qdd, off, gx, gy, gz, fext, foff, flags, w, out):
     n = kd.shape[0] - 2
-    T = base_pose(kd)
-    v = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    a = (0.0, 0.0, 0.0, -gx, -gy, -gz)
+    T, v, a = base_pose(kd), ZERO6, base_acceleration(gx, gy, gz)
     for i in range(n):
         S, T, v, a = forward_step(kd, i, T, v, a, q[off + i], qd[off + i], qdd[off + i])
         f = body_force(body_com(kd, i, T), v, a)
-        for r in range(6):
-            w[i, r] = S[r]
-            w[i, 6 + r] = f[r]
         if flags & FEXT:
-            e = wrench_at_origin(fext, foff + i, T[9], T[10], T[11])
-            for r in range(6):
-                w[i, 6 + r] -= e[r]
-    F0 = F1 = F2 = F3 = F4 = F5 = 0.0
+            f = sub6(f, wrench_at_origin(fext, foff + i, T[9], T[10], T[11]))
+        store(w, i, S_COL, S)
+        store(w, i, F_COL, f)
+    F = ZERO6
     for i in range(n - 1, -1, -1):
-        F0 += w[i, 6]
-        F1 += w[i, 7]
-        F2 += w[i, 8]
-        F3 += w[i, 9]
-        F4 += w[i, 10]
-        F5 += w[i, 11]
-        tau = (w[i, 0] * F0 + w[i, 1] * F1 + w[i, 2] * F2 + w[i, 3] * F3 + w[i, 4] * F4 + w[i, 5] * F5
-               + armature(kd, i) * qdd[off + i])
+        F = add6(F, load6(w, i, F_COL))
+        tau = dot6(load6(w, i, S_COL), F) + armature(kd, i) * qdd[off + i]
         if flags & FRICTION:
             tau += friction(kd, i, qd[off + i])
         out[off + i] = tau
 
 
-# Gravity torques: RNEA with qd = qdd = 0 collapses to tau_i = S_i . sum_{k >= i} (c_k x (-m_k g), -m_k g).
+# Gravity torques: RNEA with qd = qdd = 0 collapses to tau_i = S_i . sum_{k >= i} (c_k x (-m_k g), -m_k g),
+# so the backward pass sums the masses and first moments m_k c_k only.
+# Scratch columns (abi.GRAVITY_WIDTH per joint): S_i, m_i, m_i c_i (world).
+M_COL = 6
+H_COL = 7
+
 
 @njit(cache=True, inline="always")
 def gravity_into(kd, q, off, gx, gy, gz, w, out):
     n = kd.shape[0] - 2
     T = base_pose(kd)
-    d = KD_DYN
+    m_, c_ = KD_DYN + MASS, KD_DYN + COM
     for i in range(n):
-        J = joint_pose(kd, i, T)
-        S = subspace(kd, i, J)
-        T = next_pose(kd, i, J, q[off + i])
-        m = kd[i, d]
-        lx, ly, lz = kd[i, d + 1], kd[i, d + 2], kd[i, d + 3]
-        for r in range(6):
-            w[i, r] = S[r]
-        w[i, 6] = m
-        w[i, 7] = m * (T[9] + T[0] * lx + T[1] * ly + T[2] * lz)
-        w[i, 8] = m * (T[10] + T[3] * lx + T[4] * ly + T[5] * lz)
-        w[i, 9] = m * (T[11] + T[6] * lx + T[7] * ly + T[8] * lz)
+        S, T = joint_step(kd, i, T, q[off + i])
+        m = kd[i, m_]
+        lx, ly, lz = kd[i, c_], kd[i, c_ + 1], kd[i, c_ + 2]
+        store(w, i, S_COL, S)
+        w[i, M_COL] = m
+        w[i, H_COL] = m * (T[9] + T[0] * lx + T[1] * ly + T[2] * lz)
+        w[i, H_COL + 1] = m * (T[10] + T[3] * lx + T[4] * ly + T[5] * lz)
+        w[i, H_COL + 2] = m * (T[11] + T[6] * lx + T[7] * ly + T[8] * lz)
     M = Hx = Hy = Hz = 0.0
     for i in range(n - 1, -1, -1):
-        M += w[i, 6]
-        Hx += w[i, 7]
-        Hy += w[i, 8]
-        Hz += w[i, 9]
+        M += w[i, M_COL]
+        Hx += w[i, H_COL]
+        Hy += w[i, H_COL + 1]
+        Hz += w[i, H_COL + 2]
         nx, ny, nz = cross(Hx, Hy, Hz, -gx, -gy, -gz)
-        out[off + i] = (w[i, 0] * nx + w[i, 1] * ny + w[i, 2] * nz
-                        - M * (w[i, 3] * gx + w[i, 4] * gy + w[i, 5] * gz))
+        out[off + i] = dot6(load6(w, i, S_COL), (nx, ny, nz, -M * gx, -M * gy, -M * gz))
 
 
 @njit(cache=True, inline="always")

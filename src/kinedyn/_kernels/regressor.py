@@ -4,7 +4,7 @@
 link's ``[m, mc_x, mc_y, mc_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz]`` in the
 link frame about its origin, then the drive's ``[Ia, Fv, Fc+, Fc-]``).
 
-Forward pass: :func:`.newton_euler.forward_step`, the sweep of RNEA
+Forward pass: :func:`.sweep.forward_step`, the sweep of RNEA
 (Featherstone 2008, Table 5.1, world coordinates, ``a_0 = -g``). Per link
 ``k`` it keeps, in link ``k``'s axes, the angular velocity ``w``, the angular
 acceleration ``alpha`` and the classical acceleration ``a`` of the link
@@ -33,8 +33,7 @@ Entry points follow :mod:`.dynamics`: explicit signatures, a status
 ``MODEL_GRAVITY``. ``regressor_default`` (model gravity, friction) has the
 algorithm inlined and five arguments, as rnea's default entry: a call from
 Python is then about 2x rnea's instead of 3x (measured: each extra argument
-and the call of the compiled core cost ~0.3-0.5 us). Scratch columns per link: ``S`` 0:6, ``R`` 6:15
-(row-major), ``o`` 15:18, ``w`` 18:21, ``alpha`` 21:24, ``a`` 24:27.
+and the call of the compiled core cost ~0.3-0.5 us).
 """
 
 import numpy as np
@@ -43,10 +42,18 @@ from numba import njit
 from ._compile import kernel
 from .dynamics import check3, check_ext, pick_gravity
 from .abi import BAD_SHAPE, OK, REGRESSOR_LINK, REGRESSOR_WIDTH
-from .newton_euler import forward_step
 from .pose_ops import KIN_RO
-from .spatial_ops import FASTMATH, FRICTION, base_pose, cross, model_gravity
+from .spatial_ops import FASTMATH, FRICTION, base_pose, cross, model_gravity, store
+from .sweep import ZERO6, base_acceleration, forward_step
 
+# Scratch columns per link: S_k, link k's world pose (rotation R_k row-major, then its origin o_k), and in
+# link k's axes its angular velocity w, angular acceleration alpha and the acceleration a of its origin.
+S_COL = 0
+R_COL = 6
+O_COL = 15
+W_COL = 18
+ALPHA_COL = 21
+A_COL = 24
 WIDTH = 27
 P = REGRESSOR_WIDTH
 L = REGRESSOR_LINK
@@ -57,52 +64,45 @@ CORE = f"void({KIN_RO}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float6
 
 @njit(cache=True, inline="always")
 def to_link(w, k, x0, x1, x2):
-    """``R_k^T x``: a world vector in link ``k``'s axes (``R_k`` row-major in scratch columns 6:15)."""
-    return (w[k, 6] * x0 + w[k, 9] * x1 + w[k, 12] * x2,
-            w[k, 7] * x0 + w[k, 10] * x1 + w[k, 13] * x2,
-            w[k, 8] * x0 + w[k, 11] * x1 + w[k, 14] * x2)
+    """``R_k^T x``: a world vector in link ``k``'s axes (``R_k`` row-major in the scratch row)."""
+    r = R_COL
+    return (w[k, r] * x0 + w[k, r + 3] * x1 + w[k, r + 6] * x2,
+            w[k, r + 1] * x0 + w[k, r + 4] * x1 + w[k, r + 7] * x2,
+            w[k, r + 2] * x0 + w[k, r + 5] * x1 + w[k, r + 8] * x2)
 
 
 @njit(cache=True, inline="always")
 def regressor_into(kd, q, qd, qdd, off, gx, gy, gz, flags, w, out, yoff):
     """``Y`` (n, 14 n) of the configuration at ``off`` into ``out[yoff:]`` (row-major)."""
     n = kd.shape[0] - 2
-    T = base_pose(kd)
-    v = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    a = (0.0, 0.0, 0.0, -gx, -gy, -gz)
+    T, v, a = base_pose(kd), ZERO6, base_acceleration(gx, gy, gz)
     for k in range(n):
         S, T, v, a = forward_step(kd, k, T, v, a, q[off + k], qd[off + k], qdd[off + k])
-        for r in range(6):
-            w[k, r] = S[r]
-        for r in range(12):
-            w[k, 6 + r] = T[r]
+        store(w, k, S_COL, S)
+        store(w, k, R_COL, T)
         ox, oy, oz = T[9], T[10], T[11]
         # classical velocity and acceleration of the link origin from the spatial ones (at the world origin)
         c0, c1, c2 = cross(v[0], v[1], v[2], ox, oy, oz)
         vx, vy, vz = v[3] + c0, v[4] + c1, v[5] + c2
         d0, d1, d2 = cross(a[0], a[1], a[2], ox, oy, oz)
         e0, e1, e2 = cross(v[0], v[1], v[2], vx, vy, vz)
-        wl = to_link(w, k, v[0], v[1], v[2])
-        al = to_link(w, k, a[0], a[1], a[2])
-        ol = to_link(w, k, a[3] + d0 + e0, a[4] + d1 + e1, a[5] + d2 + e2)
-        for r in range(3):
-            w[k, 18 + r] = wl[r]
-            w[k, 21 + r] = al[r]
-            w[k, 24 + r] = ol[r]
+        store(w, k, W_COL, to_link(w, k, v[0], v[1], v[2]))
+        store(w, k, ALPHA_COL, to_link(w, k, a[0], a[1], a[2]))
+        store(w, k, A_COL, to_link(w, k, a[3] + d0 + e0, a[4] + d1 + e1, a[5] + d2 + e2))
     width = n * P
     for i in range(n):
         row = yoff + i * width
         for c in range(i * P):
             out[row + c] = 0.0
-        zx, zy, zz = w[i, 0], w[i, 1], w[i, 2]
+        zx, zy, zz = w[i, S_COL], w[i, S_COL + 1], w[i, S_COL + 2]
         for k in range(i, n):
             # joint i's axis at link k's origin, in link k's axes
-            ex, ey, ez = cross(zx, zy, zz, w[k, 15], w[k, 16], w[k, 17])
+            ex, ey, ez = cross(zx, zy, zz, w[k, O_COL], w[k, O_COL + 1], w[k, O_COL + 2])
             s0, s1, s2 = to_link(w, k, zx, zy, zz)
-            u0, u1, u2 = to_link(w, k, w[i, 3] + ex, w[i, 4] + ey, w[i, 5] + ez)
-            w0, w1, w2 = w[k, 18], w[k, 19], w[k, 20]
-            b0, b1, b2 = w[k, 21], w[k, 22], w[k, 23]
-            g0, g1, g2 = w[k, 24], w[k, 25], w[k, 26]
+            u0, u1, u2 = to_link(w, k, w[i, S_COL + 3] + ex, w[i, S_COL + 4] + ey, w[i, S_COL + 5] + ez)
+            w0, w1, w2 = w[k, W_COL], w[k, W_COL + 1], w[k, W_COL + 2]
+            b0, b1, b2 = w[k, ALPHA_COL], w[k, ALPHA_COL + 1], w[k, ALPHA_COL + 2]
+            g0, g1, g2 = w[k, A_COL], w[k, A_COL + 1], w[k, A_COL + 2]
             h0, h1, h2 = cross(u0, u1, u2, b0, b1, b2)
             m0, m1, m2 = cross(w0, w1, w2, u0, u1, u2)
             n0, n1, n2 = cross(w0, w1, w2, m0, m1, m2)

@@ -1,4 +1,4 @@
-"""Inline helpers of the dynamics kernels: spatial vectors (Featherstone 2008, ch. 2), poses, drives, flags.
+"""Inline helpers of the dynamics kernels: spatial vectors (Featherstone 2008, ch. 2), scratch rows, drives, flags.
 
 Every spatial quantity here is a 6-tuple in **world (base) coordinates at
 the world origin**, ordered **angular first** as in Featherstone's book:
@@ -154,7 +154,84 @@ def cross_force(v, f):
 
 @njit(cache=True, inline="always")
 def dot6(a, b):
+    """``a . b`` of two 6-tuples (a force on a motion: power)."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3] + a[4] * b[4] + a[5] * b[5]
+
+
+# Tuple arithmetic and the scratch rows. The algorithms keep per-joint quantities in a scratch array ``w``
+# (one row per joint, named column offsets in each algorithm's module); these move tuples in and out.
+
+@njit(cache=True, inline="always")
+def add6(a, b):
+    return a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5]
+
+
+@njit(cache=True, inline="always")
+def sub6(a, b):
+    return a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3], a[4] - b[4], a[5] - b[5]
+
+
+@njit(cache=True, inline="always")
+def scale6(a, s):
+    return a[0] * s, a[1] * s, a[2] * s, a[3] * s, a[4] * s, a[5] * s
+
+
+@njit(cache=True, inline="always")
+def add10(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5], a[6] + b[6],
+            a[7] + b[7], a[8] + b[8], a[9] + b[9])
+
+
+@njit(cache=True, inline="always")
+def add12(a, b):
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5], a[6] + b[6],
+            a[7] + b[7], a[8] + b[8], a[9] + b[9], a[10] + b[10], a[11] + b[11])
+
+
+@njit(cache=True, inline="always")
+def load6(w, i, c):
+    """The 6-tuple at ``w[i, c:c + 6]``."""
+    return w[i, c], w[i, c + 1], w[i, c + 2], w[i, c + 3], w[i, c + 4], w[i, c + 5]
+
+
+@njit(cache=True, inline="always")
+def load10(w, i, c):
+    """The 10-tuple (an inertia) at ``w[i, c:c + 10]``."""
+    return (w[i, c], w[i, c + 1], w[i, c + 2], w[i, c + 3], w[i, c + 4], w[i, c + 5], w[i, c + 6],
+            w[i, c + 7], w[i, c + 8], w[i, c + 9])
+
+
+@njit(cache=True, inline="always")
+def load12(w, i, c):
+    """The 12-tuple at ``w[i, c:c + 12]``."""
+    return (w[i, c], w[i, c + 1], w[i, c + 2], w[i, c + 3], w[i, c + 4], w[i, c + 5], w[i, c + 6],
+            w[i, c + 7], w[i, c + 8], w[i, c + 9], w[i, c + 10], w[i, c + 11])
+
+
+@njit(cache=True, inline="always")
+def store(w, i, c, x):
+    """``w[i, c:c + len(x)] = x`` for a tuple ``x``."""
+    for r in range(len(x)):
+        w[i, c + r] = x[r]
+
+
+@njit(cache=True, inline="always")
+def store_inertia_matrix(w, i, c, I):
+    """The spatial inertia ``[[I_O, [h]x], [[h]x^T, m 1]]`` of the 10-tuple ``I``, row-major 6x6 at ``w[i, c:]``."""
+    m, hx, hy, hz, ixx, iyy, izz, ixy, ixz, iyz = I
+    store(w, i, c, (ixx, ixy, ixz, 0.0, -hz, hy))
+    store(w, i, c + 6, (ixy, iyy, iyz, hz, 0.0, -hx))
+    store(w, i, c + 12, (ixz, iyz, izz, -hy, hx, 0.0))
+    store(w, i, c + 18, (0.0, hz, -hy, m, 0.0, 0.0))
+    store(w, i, c + 24, (-hz, 0.0, hx, 0.0, m, 0.0))
+    store(w, i, c + 30, (hy, -hx, 0.0, 0.0, 0.0, m))
+
+
+@njit(cache=True, inline="always")
+def matrix_times(w, i, c, x):
+    """``A x`` for the row-major 6x6 matrix ``A`` at ``w[i, c:c + 36]`` and the 6-tuple ``x``."""
+    return (dot6(load6(w, i, c), x), dot6(load6(w, i, c + 6), x), dot6(load6(w, i, c + 12), x),
+            dot6(load6(w, i, c + 18), x), dot6(load6(w, i, c + 24), x), dot6(load6(w, i, c + 30), x))
 
 
 @njit(cache=True, inline="always")
