@@ -74,6 +74,25 @@ def test_one_compiled_array_owned_by_the_model():
     assert robot._kd.shape == (robot.n + 2, abi.KD_WIDTH)
 
 
+def test_the_compiled_array_is_read_only_and_the_kernels_take_it_as_it_is():
+    """``_kin``/``_kd`` is not writeable (writing raises); the kernels are compiled for read-only arrays, one copy."""
+    robot = kd.load("ur5")
+    assert not robot._kin.flags.writeable and not robot._kd.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        robot._kd[0, abi.OFFSET] = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        robot._kin[: robot.n, abi.TYPE] = abi.PRISMATIC
+    K, D = load("kinematics"), load("dynamics")
+    for kernel in (K.fk, K.jacobian, D.rnea, D.crba, D.aba, D.coriolis):
+        kernel = kernel.resolve() if hasattr(kernel, "resolve") else kernel  # a deferred kernel: compile it
+        assert len(kernel.signatures) == 1 and not kernel.signatures[0][0].mutable, kernel
+    q, out = np.full(6, 0.2), np.empty(6)
+    assert D.rnea(robot._kd, q, q, q, out) == abi.OK
+    again = np.empty(6)
+    assert D.rnea(robot._kd.copy(), q, q, q, again) == abi.OK   # a writable array converts: same compiled copy
+    assert np.array_equal(out, again) and len(load("dynamics").rnea.signatures) == 1
+
+
 def test_derived_caches_live_with_the_model():
     """The IK setup and the closed-form match are kept on the model; a pickled copy rebuilds them identically."""
     import pickle

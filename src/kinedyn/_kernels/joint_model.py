@@ -25,6 +25,9 @@ kernels branch on ``kin[i, TYPE]`` here and nowhere else, each type
 explicitly: an unknown code (Python compiles none, see
 :func:`kinedyn.model.model.compile_kinematics`) gives NaN, which every entry
 point reports as a non-finite result, never the case of another type.
+(Departure from DESIGN.md, "an unknown type code is an error": it is one in
+Python, where a model is compiled; a kernel has no exception to raise cheaply,
+and the model array is read-only, so no code can appear there afterwards.)
 """
 
 import numpy as np

@@ -13,7 +13,12 @@ world pose ``T``, velocity ``v`` and acceleration ``a``::
 
 :func:`joint_step` is the first line (CRBA, gravity), :func:`velocity_step`
 the first three (ABA, the Coriolis matrix), :func:`forward_step` all four
-(RNEA, the regressor, the acceleration of a point).
+(RNEA, the regressor, the acceleration of a point and J̇).
+
+Departure from DESIGN.md ("one forward sweep" that every algorithm consumes):
+fk, the Jacobians and the IK step need poses and joint axes only, so they
+step the joint model directly (``joint_pose``, ``next_pose``: this sweep's
+first line without ``S``), not through these functions.
 """
 
 from numba import njit

@@ -195,14 +195,15 @@ class RobotModel(Immutable):
                            ("extras", MappingProxyType(dict(extras or {})))):
             set_(self, key, value)
         set_(self, "configs", Configs(self._check_configs(configs or {})))
-        # one compiled array: kd = [kin | dyn] (see _kernels.abi); the kinematics kernels read its first
-        # KIN_WIDTH columns, so ``_kin`` is the same array, and ``_dyn`` a read-only view of its dyn block
+        # one compiled array, read-only: kd = [kin | dyn] (see _kernels.abi); the kinematics kernels read its
+        # first KIN_WIDTH columns, so ``_kin`` is the same array, and ``_dyn`` a view of its dyn block. Every
+        # kernel takes it as a read-only array (KIN_RO), so it is passed as it is: no copy, no second array.
         kd = np.zeros((n + 2, L.KD_WIDTH))
         kd[:, :L.KIN_WIDTH] = compile_kinematics(joints, base, tool)
         kd[:n, L.KD_DYN:] = compile_dynamics(joints, links)
         kd[n, L.KD_DYN + L.GRAVITY:L.KD_DYN + L.GRAVITY + 3] = gravity
+        kd.setflags(write=False)
         dyn = kd[:n, L.KD_DYN:]
-        dyn.flags.writeable = False
         set_(self, "_kd", kd)
         set_(self, "_kin", kd)
         set_(self, "_dyn", dyn)
