@@ -11,7 +11,7 @@ from numba import njit
 from ._cache import install as _install_cache
 from ._compile import kernel
 from .abi import NOT_FINITE, OK
-from .joint_model import joint_axis, joint_pose, next_pose, point_column
+from .joint_model import joint_axis, joint_pose_inline, next_pose_inline, point_column
 from .pose_ops import compose, read_pose
 
 _install_cache()  # before any @njit(cache=True): see _cache
@@ -83,10 +83,10 @@ def pose_axes(kin, q, Z):
     n = kin.shape[0] - 2
     T = read_pose(kin, n, 0)
     for i in range(n):
-        F = joint_pose(kin, i, T)
+        F = joint_pose_inline(kin, i, T)
         Z[0, i], Z[1, i], Z[2, i] = F[9], F[10], F[11]
         Z[3, i], Z[4, i], Z[5, i] = joint_axis(kin, i, F)
-        T = next_pose(kin, i, F, q[i])
+        T = next_pose_inline(kin, i, F, q[i])
     return compose(T, kin, n + 1, 0)
 
 

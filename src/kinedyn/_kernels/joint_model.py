@@ -13,6 +13,11 @@ the world pose ``T`` of the link before it, the kernels need, per joint type:
 * the **Jacobian column** of a point ``p`` (:func:`point_column`), linear
   first: the geometric Jacobian and the IK step use it.
 
+The step comes in two compositions of the same functions: :func:`next_pose`
+(rare cases behind calls: the dynamics kernels, which inline it many times)
+and :func:`next_pose_inline` (all inline: the kinematics kernels and the IK
+step, one compile unit each).
+
 ==========  ==========================  ==================  ====================
 type        motion(th)                  S (angular; linear)  column at p (v; w)
 ==========  ==========================  ==================  ====================
@@ -36,7 +41,7 @@ from numba import njit
 from ._cache import install as _install_cache
 from ._compile import kernel
 from .abi import AXIS, AXIS_Z, FLAGS, FRAME, FRAME_IDENTITY, OFFSET, ORIGIN, ORIGIN_IDENTITY, PRISMATIC, REVOLUTE, TYPE
-from .pose_ops import FASTMATH, KIN_RO, compose_fast, sincos
+from .pose_ops import FASTMATH, KIN_RO, compose_fast, compose_inline, sincos
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -63,6 +68,14 @@ def joint_pose(kin, i, T):
     if int(kin[i, FLAGS]) & ORIGIN_IDENTITY:
         return T
     return compose_fast(T, kin, i, ORIGIN)
+
+
+@njit(cache=True, inline="always")
+def joint_pose_inline(kin, i, T):
+    """:func:`joint_pose` in one compile unit (no call: see :func:`next_pose_inline`)."""
+    if int(kin[i, FLAGS]) & ORIGIN_IDENTITY:
+        return T
+    return compose_inline(T, kin, i, ORIGIN)
 
 
 @njit(cache=True, inline="always")
@@ -127,8 +140,10 @@ def move_general(J, kin, i, qi):
 def next_pose(kin, i, J, qi):
     """World pose of link ``i + 1`` from joint ``i``'s frame ``J`` and its value ``qi``: ``J motion(qi) frame_i``.
 
-    The z-axis revolute joint (every DH joint) is inline; the other cases
-    are :func:`move_general`, a call.
+    The z-axis revolute joint (every DH joint) and x-rotation link frames are
+    inline; the other cases are calls (:func:`move_general`,
+    :func:`.pose_ops.compose_general`): the dynamics kernels inline this step
+    in many entry points, and the rare cases would multiply their code size.
     """
     if kin[i, TYPE] == REVOLUTE and int(kin[i, FLAGS]) & AXIS_Z:
         s, c = sincos(qi + kin[i, OFFSET])
@@ -138,6 +153,19 @@ def next_pose(kin, i, J, qi):
     if int(kin[i, FLAGS]) & FRAME_IDENTITY:
         return M
     return compose_fast(M, kin, i, FRAME)
+
+
+@njit(cache=True, inline="always")
+def next_pose_inline(kin, i, J, qi):
+    """:func:`next_pose` with every case inline: one compile unit, so ``kinedyn fk`` compiles one kernel.
+
+    The kinematics kernels and the IK step use it (the same joint motion,
+    :func:`joint_motion`; the same results to rounding).
+    """
+    M = joint_motion(J, kin, i, qi)
+    if int(kin[i, FLAGS]) & FRAME_IDENTITY:
+        return M
+    return compose_inline(M, kin, i, FRAME)
 
 
 @njit(cache=True, inline="always")

@@ -1,8 +1,9 @@
 """Forward kinematics and geometric Jacobians of one configuration.
 
 Frames follow :mod:`kinedyn.model.joint`: link ``i``'s frame is
-``frame_{i-1} @ origin_i @ motion_i(q_i + offset_i) @ frame_i``. The entry
-points take the packed ``kin`` array (see :mod:`.layout`), write into a
+``frame_{i-1} @ origin_i @ motion_i(q_i + offset_i) @ frame_i``, each step
+and each Jacobian column the joint model's (:mod:`.joint_model`). The entry
+points take the packed, read-only ``kin`` array (see :mod:`.abi`), write into a
 caller-allocated ``out`` and return a status code (0 ok, 1 wrong length of
 ``q``, 2 non-finite ``q``). Their signatures are explicit, so a call with
 an array of another dtype, layout or rank raises ``TypeError`` at once and
@@ -15,7 +16,7 @@ from numba import njit
 from ._cache import install as _install_cache
 from ._compile import kernel
 from .abi import BAD_SHAPE, NOT_FINITE, OK, OVERFLOW
-from .joint_model import joint_axis, joint_pose, next_pose, point_column
+from .joint_model import joint_axis, joint_pose_inline, next_pose_inline, point_column
 from .pose_ops import KIN_RO, compose, read_pose  # noqa: F401 - compose, read_pose: used by the IK step
 
 _install_cache()  # before any @njit(cache=True): see _cache
@@ -52,7 +53,7 @@ def pose(kin, q, off, k):
     n = kin.shape[0] - 2
     T = read_pose(kin, n, 0)
     for i in range(min(k, n)):
-        T = next_pose(kin, i, joint_pose(kin, i, T), q[off + i])
+        T = next_pose_inline(kin, i, joint_pose_inline(kin, i, T), q[off + i])
     if k > n:
         T = compose(T, kin, n + 1, 0)
     return T
@@ -77,7 +78,7 @@ def frames_into(kin, q, off, out):
     T = read_pose(kin, n, 0)
     write_pose(T, out, 0)
     for i in range(n):
-        T = next_pose(kin, i, joint_pose(kin, i, T), q[off + i])
+        T = next_pose_inline(kin, i, joint_pose_inline(kin, i, T), q[off + i])
         write_pose(T, out, i + 1)
 
 
@@ -93,10 +94,10 @@ def jacobian_into(kin, q, off, k, local, px0, py0, pz0, out):
     m = min(k, n)
     T = read_pose(kin, n, 0)
     for i in range(m):
-        J = joint_pose(kin, i, T)
+        J = joint_pose_inline(kin, i, T)
         out[0, i], out[1, i], out[2, i] = J[9], J[10], J[11]
         out[3, i], out[4, i], out[5, i] = joint_axis(kin, i, J)
-        T = next_pose(kin, i, J, q[off + i])
+        T = next_pose_inline(kin, i, J, q[off + i])
     if k > n:
         T = compose(T, kin, n + 1, 0)
     r00, r01, r02, r10, r11, r12, r20, r21, r22, px, py, pz = T

@@ -52,26 +52,51 @@ def compose(T, kin, i, s):
 
 
 @njit(cache=True, inline="always")
-def compose_fast(T, kd, i, s):
-    """``T @ B`` for the 12-slot transform ``B`` at ``kd[i, s:]``, short when ``B`` rotates about x only.
+def rotates_about_x(kd, i, s):
+    """Whether the 12-slot transform at ``kd[i, s:]`` is ``Rx(alpha)`` plus a translation (exact test).
 
-    DH placements are ``Rx(alpha)`` plus a translation (standard DH: the link
-    frame; modified DH: the joint origin), so ``x`` is kept and only ``y``,
-    ``z`` turn: 36 instead of 63 operations. The test is exact (``B``'s first
-    row and column must be ``[1, 0, 0]``), so every other transform takes the
-    general product.
+    DH placements are (standard DH: the link frame; modified DH: the joint
+    origin): ``B``'s first row and column are ``[1, 0, 0]``.
     """
-    if (kd[i, s] == 1.0 and kd[i, s + 1] == 0.0 and kd[i, s + 2] == 0.0 and kd[i, s + 3] == 0.0
-            and kd[i, s + 6] == 0.0):
-        a00, a01, a02, a10, a11, a12, a20, a21, a22, ax, ay, az = T
-        c, sn = kd[i, s + 4], kd[i, s + 7]        # Rx(alpha): r11 = cos, r21 = sin
-        bx, by, bz = kd[i, s + 9], kd[i, s + 10], kd[i, s + 11]
-        return (a00, a01 * c + a02 * sn, a02 * c - a01 * sn,
-                a10, a11 * c + a12 * sn, a12 * c - a11 * sn,
-                a20, a21 * c + a22 * sn, a22 * c - a21 * sn,
-                ax + a00 * bx + a01 * by + a02 * bz, ay + a10 * bx + a11 * by + a12 * bz,
-                az + a20 * bx + a21 * by + a22 * bz)
+    return (kd[i, s] == 1.0 and kd[i, s + 1] == 0.0 and kd[i, s + 2] == 0.0 and kd[i, s + 3] == 0.0
+            and kd[i, s + 6] == 0.0)
+
+
+@njit(cache=True, inline="always")
+def compose_rx(T, kd, i, s):
+    """``T @ B`` for an ``Rx(alpha)`` placement ``B`` at ``kd[i, s:]``: ``x`` is kept, only ``y``, ``z`` turn.
+
+    36 instead of 63 operations.
+    """
+    a00, a01, a02, a10, a11, a12, a20, a21, a22, ax, ay, az = T
+    c, sn = kd[i, s + 4], kd[i, s + 7]        # Rx(alpha): r11 = cos, r21 = sin
+    bx, by, bz = kd[i, s + 9], kd[i, s + 10], kd[i, s + 11]
+    return (a00, a01 * c + a02 * sn, a02 * c - a01 * sn,
+            a10, a11 * c + a12 * sn, a12 * c - a11 * sn,
+            a20, a21 * c + a22 * sn, a22 * c - a21 * sn,
+            ax + a00 * bx + a01 * by + a02 * bz, ay + a10 * bx + a11 * by + a12 * bz,
+            az + a20 * bx + a21 * by + a22 * bz)
+
+
+@njit(cache=True, inline="always")
+def compose_fast(T, kd, i, s):
+    """``T @ B`` for the 12-slot transform ``B`` at ``kd[i, s:]``: short for an x-rotation, else a call.
+
+    The general product is :func:`compose_general`, a compiled function: the
+    rare general placement costs a call, not code size, in the kernels that
+    inline the step many times (dynamics).
+    """
+    if rotates_about_x(kd, i, s):
+        return compose_rx(T, kd, i, s)
     return compose_general(T, kd, i, s)
+
+
+@njit(cache=True, inline="always")
+def compose_inline(T, kd, i, s):
+    """:func:`compose_fast` with the general product inline: one compile unit (the kinematics kernels)."""
+    if rotates_about_x(kd, i, s):
+        return compose_rx(T, kd, i, s)
+    return compose(T, kd, i, s)
 
 
 @kernel(f"UniTuple(float64, 12)(UniTuple(float64, 12), {KIN_RO}, int64, int64)", cache=True, fastmath=FASTMATH)

@@ -17,8 +17,9 @@ the first three (ABA, the Coriolis matrix), :func:`forward_step` all four
 
 Departure from DESIGN.md ("one forward sweep" that every algorithm consumes):
 fk, the Jacobians and the IK step need poses and joint axes only, so they
-step the joint model directly (``joint_pose``, ``next_pose``: this sweep's
-first line without ``S``), not through these functions.
+step the joint model directly (``joint_pose_inline``, ``next_pose_inline``:
+this sweep's first line without ``S``, in one compile unit), not through
+these functions.
 """
 
 from numba import njit
