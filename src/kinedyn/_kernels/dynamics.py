@@ -5,14 +5,16 @@ Dynamics Algorithms*, Springer 2008 — a forward pass down the chain and a
 backward pass up it — with every spatial quantity in **world (base)
 coordinates**: :mod:`.newton_euler` (RNEA, Table 5.1; gravity; friction),
 :mod:`.composite_body` (CRBA, Table 6.2; the Coriolis matrix of Echeandia &
-Wensing 2021) and :mod:`.articulated_body` (ABA, Table 7.1). The spatial
-helpers and the angular-first tuple conventions are in :mod:`.spatial_ops`.
+Wensing 2021) and :mod:`.articulated_body` (ABA, Table 7.1), all on the
+forward sweep of :mod:`.sweep` over the joint model of :mod:`.joint_model`.
+The spatial helpers and the angular-first tuple conventions are in
+:mod:`.spatial_ops`.
 
-Entry points take the packed model array ``kd`` (see :mod:`.layout`), the
-joint vectors, write into a caller-allocated ``out`` and return a status:
-0 ok, 1 wrong length, 2 non-finite input, 3 singular joint-space inertia
-(ABA), 4 a result that overflowed from finite inputs, 7 computed but ``q``
-outside its joint limits (:mod:`.abi`). Their signatures are explicit, so an argument of another dtype,
+Entry points take the packed model array ``kd`` (see :mod:`.abi`; read-only,
+``KIN_RO``), the joint vectors, write into a caller-allocated ``out`` and
+return a status (:mod:`.abi`): 0 ok, 1 wrong length, 2 non-finite input,
+3 singular joint-space inertia (ABA), 4 a result that overflowed from finite
+inputs, 7 computed but ``q`` outside its joint limits. Their signatures are explicit, so an argument of another dtype,
 layout or rank raises ``TypeError`` at once and the Python wrapper takes
 its validating path.
 
@@ -33,6 +35,7 @@ from .articulated_body import aba_into
 from .composite_body import coriolis_into, crba_into
 from .kinematics import check_limits, check_out, outside_count
 from .newton_euler import friction_into, gravity_into, rnea_into
+from .pose_ops import KIN_RO
 from .spatial_ops import FASTMATH, check_vector_fast, check_vectors, model_gravity
 
 DEFAULT = FRICTION | MODEL_GRAVITY
@@ -48,12 +51,14 @@ __all__ = ["SINGULAR", "OVERFLOW", "FRICTION", "FEXT", "MODEL_GRAVITY", "FEXT_SH
 # caller (0, a constant flag) converts to int64 instead of compiling another copy.
 
 M2, V1 = "float64[:, ::1]", "float64[::1]"
-CORE_RNEA = f"void({M2}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {M2}, int64, {M2}, {V1})"
-CORE_ABA = (f"int64({M2}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {M2}, int64, {M2}, {V1},"
-            " int64[::1])")
-CORE_CRBA = f"void({M2}, {V1}, int64, int64, {M2}, {V1})"
-CORE_CORIOLIS = f"void({M2}, {V1}, {V1}, int64, int64, {M2}, {V1})"
-CORE_GRAVITY = f"void({M2}, {V1}, int64, int64, float64, float64, float64, {M2}, {V1})"
+FEXT_RO = KIN_RO    # the wrenches: read-only too, so a default entry can pass the model array in their place
+CORE_RNEA = (f"void({KIN_RO}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {FEXT_RO}, int64, {M2},"
+             f" {V1})")
+CORE_ABA = (f"int64({KIN_RO}, {V1}, {V1}, {V1}, int64, int64, float64, float64, float64, {FEXT_RO}, int64, {M2},"
+            f" {V1}, int64[::1])")
+CORE_CRBA = f"void({KIN_RO}, {V1}, int64, int64, {M2}, {V1})"
+CORE_CORIOLIS = f"void({KIN_RO}, {V1}, {V1}, int64, int64, {M2}, {V1})"
+CORE_GRAVITY = f"void({KIN_RO}, {V1}, int64, int64, float64, float64, float64, {M2}, {V1})"
 
 
 @njit(cache=True, inline="always")
@@ -134,7 +139,7 @@ def pick_gravity(kd, g, flags):
     return g[0], g[1], g[2]
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea(kd, q, qd, qdd, out):
     """tau = M qdd + C qd + G + friction (model gravity, no external wrenches) into ``out`` (n,)."""
@@ -147,7 +152,7 @@ def rnea(kd, q, qd, qdd, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
         " float64[::1])", cache=True, fastmath=FASTMATH)
 def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
     """RNEA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``).
@@ -165,7 +170,7 @@ def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_g(kd, q, qd, qdd, g, flags, out):
     """RNEA with the ``FRICTION`` / ``MODEL_GRAVITY`` flags and gravity ``g``, no external wrenches.
@@ -184,7 +189,7 @@ def rnea_g(kd, q, qd, qdd, g, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
 def crba(kd, q, out):
     """Joint-space inertia matrix M(q) (with armature) into ``out`` (n, n)."""
     status = check_vector_fast(kd, q)
@@ -196,7 +201,7 @@ def crba(kd, q, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
 def coriolis(kd, q, qd, out):
     """Christoffel-consistent Coriolis matrix C(q, qd) into ``out`` (n, n)."""
     status = check_vector_fast(kd, q)
@@ -210,7 +215,7 @@ def coriolis(kd, q, qd, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def gravity(kd, q, out):
     """Gravity torques G(q) for the model's gravity into ``out`` (n,)."""
     status = check_vector_fast(kd, q)
@@ -222,7 +227,7 @@ def gravity(kd, q, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def gravity_with(kd, q, g, out):
     """Gravity torques G(q) for the gravity vector ``g`` into ``out`` (n,)."""
     status = check_vector_fast(kd, q)
@@ -235,7 +240,7 @@ def gravity_with(kd, q, g, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba(kd, q, qd, tau, out):
     """qdd from tau (model gravity, friction, no external wrenches) into ``out`` (n,)."""
@@ -249,7 +254,7 @@ def aba(kd, q, qd, tau, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
         " float64[::1])", cache=True, fastmath=FASTMATH)
 def aba_ext(kd, q, qd, tau, g, fext, flags, out):
     """ABA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``)."""
@@ -265,7 +270,7 @@ def aba_ext(kd, q, qd, tau, g, fext, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_g(kd, q, qd, tau, g, flags, out):
     """ABA with the ``FRICTION`` / ``MODEL_GRAVITY`` flags and gravity ``g``, no external wrenches."""
@@ -297,7 +302,7 @@ def check_fext(kd, fext):
     return OK if t == 0.0 else NOT_FINITE
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_flags(kd, q, qd, qdd, flags, out):
     """RNEA with the model's gravity and the ``FRICTION`` bit of ``flags``, no external wrenches."""
@@ -310,7 +315,7 @@ def rnea_flags(kd, q, qd, qdd, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_fext(kd, q, qd, qdd, fext, flags, out):
     """RNEA with the model's gravity, the external wrenches ``fext`` (n, 6) and the ``FRICTION`` bit of ``flags``."""
@@ -325,7 +330,7 @@ def rnea_fext(kd, q, qd, qdd, fext, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_flags(kd, q, qd, tau, flags, out):
     """ABA with the model's gravity and the ``FRICTION`` bit of ``flags``, no external wrenches."""
@@ -339,7 +344,7 @@ def aba_flags(kd, q, qd, tau, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_fext(kd, q, qd, tau, fext, flags, out):
     """ABA with the model's gravity, the external wrenches ``fext`` (n, 6) and the ``FRICTION`` bit of ``flags``."""
@@ -356,7 +361,7 @@ def aba_fext(kd, q, qd, tau, fext, flags, out):
     return check_limits(kd, q, status)
 
 
-@kernel("int64(float64[:, ::1], float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)
 def joint_friction(kd, qd, out):
     """Joint-side friction torques for the rates ``qd`` into ``out`` (n,)."""
     status = check_vector_fast(kd, qd)
