@@ -12,7 +12,7 @@ import warnings
 import numpy as np
 from numpy import ndarray
 
-from .._kernels.abi import OK, OUTSIDE_LIMITS
+from .._kernels.abi import LOCAL, OK, OUTSIDE_LIMITS
 from .._validate import as_choice, as_q
 from ..errors import ArgumentError, SingularityError, SingularityWarning
 from .args import (ACC, ACC_BATCH, KIN, KIN_BATCH, _point, batch_result, joint_vectors, link_code, link_of, outside,
@@ -72,10 +72,13 @@ def fk_all(robot, q):
 
 def jacobian(robot, q, link=None, point=None, frame="base", kind="geometric"):
     """The geometric (or analytic) Jacobian (the public :func:`kinedyn.kinematics.jacobian`)."""
-    if link is None and frame == "base":
-        k = code = robot._tool_index
+    k = robot._tool_index if link is None else link_of(robot, link)
+    if frame == "base":
+        code = k
+    elif frame == "end":
+        code = k + LOCAL
     else:
-        k, code = link_code(robot, link, frame)
+        k, code = link_code(robot, link, frame)   # an ArgumentError naming frame
     if kind != "geometric":
         return _analytic(robot, q, link, point, frame, kind)
     out = _empty(robot._jac_shapes[k])
