@@ -15,7 +15,7 @@ joint friction in these algorithms). Pairs timed:
 * ``fdyn``      vs ``pin.aba``
 * ``coriolis``  vs ``pin.computeCoriolisMatrix``
 
-Per call: one configuration from Python. Batched: one kinedyn call on (N, n)
+Per call: one configuration from Python, ours and the peer's timed in alternating rounds. Batched: one kinedyn call on (N, n)
 arrays against a Python loop over Pinocchio (per configuration) and, for
 rnea and aba, against Pinocchio's own batched API (``ModelPool`` +
 ``rneaInParallel`` / ``abaInParallel``) with the same thread count as numba's.
@@ -28,7 +28,7 @@ import argparse
 import numpy as np
 
 import kinedyn as kd
-from common import machine, once, per_call, pinocchio_model, table, us
+from common import machine, once, per_call_pair, pinocchio_model, table, us
 
 ROBOTS = ("puma560", "ur5", "panda")
 
@@ -97,7 +97,7 @@ def bench_robot(name: str, N: int, rng) -> tuple[list, float]:
     rows = []
     m = min(N, 20000)
     for label, ours, peer, batch, peer_one in cases:
-        t_ours, t_peer = per_call(ours), per_call(peer)
+        t_ours, t_peer = per_call_pair(ours, peer)    # alternating rounds: the ratio holds on a busy machine
         t_batch = once(batch) / N
         t_loop = once(lambda: [peer_one(i) for i in range(m)], repeat=2) / m
         if label in pooled:

@@ -23,7 +23,7 @@ import tempfile
 import numpy as np
 
 import kinedyn as kd
-from common import machine, once, per_call, pinocchio_model, table, us
+from common import machine, once, per_call, per_call_pair, pinocchio_model, table, us
 
 ROBOTS = ("puma560", "ur5", "panda")
 
@@ -65,23 +65,24 @@ def bench_robot(name: str, N: int, rng) -> list:
         return pin.computeFrameJacobian(model, data, q, tool, rf)
 
     rows = []
+    fastest_fk = pin_fk if per_call(pin_fk) <= per_call(pin_fk_frames) else pin_fk_frames
     cases = [
-        ("fk", lambda: robot.fk(q), min(per_call(pin_fk), per_call(pin_fk_frames)), robot.fk, pin_fk),
-        ("jacobian", lambda: robot.jacobian(q), per_call(pin_jac), robot.jacobian, pin_jac),
-        ("jacobian end", lambda: robot.jacobian(q, frame="end"), per_call(lambda: pin_jac(q, pin.LOCAL)),
+        ("fk", lambda: robot.fk(q), fastest_fk, robot.fk, pin_fk),
+        ("jacobian", lambda: robot.jacobian(q), pin_jac, robot.jacobian, pin_jac),
+        ("jacobian end", lambda: robot.jacobian(q, frame="end"), lambda: pin_jac(q, pin.LOCAL),
          lambda Q: robot.jacobian(Q, frame="end"), lambda q: pin_jac(q, pin.LOCAL)),
     ]
-    for label, ours, peer, batch, peer_one in cases:
-        t_ours = per_call(ours)
+    for label, ours, peer_fn, batch, peer_one in cases:
+        t_ours, peer = per_call_pair(ours, peer_fn)   # alternating rounds: the ratio holds on a busy machine
         t_batch = once(lambda: batch(Q)) / N
         m = min(N, 20000)
         t_loop = once(lambda: [peer_one(x) for x in Q[:m]], repeat=2) / m
         rows.append([name, label, us(t_ours), us(peer), f"{t_ours / peer:.2f}", us(t_batch), us(t_loop),
                      f"{t_loop / t_batch:.1f}", f"{diff:.1e}"])
-    return rows, floor(robot, q, min(per_call(pin_fk), per_call(pin_fk_frames)))
+    return rows, floor(robot, q, fastest_fk)
 
 
-def floor(robot, q, t_pin: float) -> list:
+def floor(robot, q, pin_fk) -> list:
     """What any fk called from Python costs at least: crossing into numba with fk's arguments, the kernel."""
     from numba import njit
 
@@ -90,8 +91,8 @@ def floor(robot, q, t_pin: float) -> list:
     robot.fk(q)                                    # binds the compiled kernel on the dispatch's namespace
     kernel, kin, k, out = KIN.fk, robot._kin, robot.n + 1, np.empty((4, 4))
 
-    @njit("int64(float64[:, ::1], Array(float64, 1, 'C', readonly=True), int64, float64[:, ::1])")
-    def nothing(kin, q, k, out):                   # fk's signature, no work
+    @njit(kernel.nopython_signatures[0])           # fk's own signature, no work
+    def nothing(kin, q, k, out):
         return 0
 
     rows = []
@@ -99,7 +100,7 @@ def floor(robot, q, t_pin: float) -> list:
                       ("fk kernel, result array given", lambda: kernel(kin, q, k, out)),
                       ("fk kernel + np.empty((4, 4))", lambda: kernel(kin, q, k, np.empty((4, 4)))),
                       ("robot.fk", lambda: robot.fk(q))):
-        t = per_call(fn)
+        t, t_pin = per_call_pair(fn, pin_fk)
         rows.append([robot.name, label, us(t), f"{t / t_pin:.2f}"])
     return rows
 

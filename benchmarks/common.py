@@ -36,6 +36,17 @@ def per_call(fn, number: int = 20000, repeat: int = 5) -> float:
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
+def per_call_pair(ours, peer, number: int = 20000, rounds: int = 7) -> tuple[float, float]:
+    """Best time per call of ``ours()`` and ``peer()`` in seconds, timed in alternating rounds, so that the
+    noise of a shared machine hits both alike and their ratio holds."""
+    ours(), peer()
+    best = [np.inf, np.inf]
+    for _ in range(rounds):
+        for i, fn in enumerate((ours, peer)):
+            best[i] = min(best[i], timeit.timeit(fn, number=number) / number)
+    return best[0], best[1]
+
+
 def once(fn, repeat: int = 3) -> float:
     """Best time of one call of ``fn()`` in seconds (for batched calls)."""
     fn()

@@ -32,6 +32,11 @@ def coriolis(robot, q, qd) -> np.ndarray:
     -------
     ndarray, shape (n, n) or (N, n, n)
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
+
     Examples
     --------
     Spong's planar 2R: ``C = [[h qd2, h (qd1 + qd2)], [-h qd1, 0]]`` with

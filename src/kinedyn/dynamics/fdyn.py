@@ -42,6 +42,11 @@ def fdyn(robot, q, qd, tau, gravity=None, f_ext=None, friction=True, method="aba
     -------
     ndarray, shape (n,) or (N, n)
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
+
     Raises
     ------
     SingularityError

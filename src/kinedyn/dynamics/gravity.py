@@ -28,6 +28,11 @@ def gravity_torques(robot, q, gravity=None) -> np.ndarray:
     -------
     ndarray, shape (n,) or (N, n)
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
+
     >>> import kinedyn as kd
     >>> kd.load("planar2r").gravity_torques([np.pi / 2, 0.0]).round(12) + 0.0   # pointing straight up
     array([0., 0.])

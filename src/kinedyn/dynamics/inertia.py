@@ -27,6 +27,11 @@ def inertia(robot, q) -> np.ndarray:
     -------
     ndarray, shape (n, n) or (N, n, n)
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
+
     Examples
     --------
     The planar 2R arm stretched out: ``M11 = I1 + I2 + m1 lc1² + m2 (l1² + lc2² + 2 l1 lc2 cos q2)``

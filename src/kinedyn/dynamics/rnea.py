@@ -46,6 +46,11 @@ def rnea(robot, q, qd, qdd, gravity=None, f_ext=None, friction=True) -> np.ndarr
     -------
     ndarray, shape (n,) or (N, n)
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
+
     Examples
     --------
     Holding the two-link arm out horizontally takes ``m g l/2 + m g (l + l/2) = 19.62`` N m

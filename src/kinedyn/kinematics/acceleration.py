@@ -48,6 +48,11 @@ def jacobian_dot(robot, q, qd, link=None, point=None, frame="base") -> np.ndarra
     ndarray, shape (6, k) or (N, 6, k)
         Rows ``[v; w]``, ``k = min(link, n)`` columns.
 
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
+
     >>> import kinedyn as kd
     >>> arm = kd.load("planar2r")
     >>> # stretched out, turning joint 1 at 1 rad/s: tip speed 2 m/s, centripetal acceleration 2 m/s^2 inwards
@@ -76,6 +81,11 @@ def acceleration(robot, q, qd, qdd, link=None, point=None, frame="base") -> np.n
     Returns
     -------
     ndarray, shape (6,) or (N, 6)
+
+    Warns
+    -----
+    JointLimitWarning
+        If a value of ``q`` is outside its joint's limits (computed all the same).
 
     >>> import kinedyn as kd
     >>> arm = kd.load("planar2r")
