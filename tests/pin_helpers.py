@@ -16,13 +16,22 @@ import pinocchio as pin
 def _motion(joint, value):
     T = np.eye(4)
     axis = np.asarray(joint.axis, float)
-    if joint.type == "R":
+    if joint.type in ("R", "H"):  # Rodrigues; a helical joint also slides pitch * value along the axis
         c, s = np.cos(value), np.sin(value)
         K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
         T[:3, :3] = np.eye(3) + s * K + (1 - c) * K @ K
+        T[:3, 3] = axis * (joint.pitch * value)
     else:
         T[:3, 3] = axis * value
     return T
+
+
+def joint_model_of(joint):
+    """Pinocchio's joint model of ``joint``: revolute, prismatic or helical (``JointModelHelicalUnaligned``)."""
+    axis = np.array(joint.axis, float)
+    if joint.type == "H":
+        return pin.JointModelHelicalUnaligned(axis, joint.pitch)
+    return pin.JointModelRevoluteUnaligned(axis) if joint.type == "R" else pin.JointModelPrismaticUnaligned(axis)
 
 
 def se3(T):
@@ -36,9 +45,7 @@ def model_of(robot):
     parent, prev, ids = 0, np.asarray(robot.base), []
     for i, (j, link) in enumerate(zip(robot.joints, robot.links)):
         placement = prev @ j.origin @ _motion(j, j.offset)
-        axis = np.array(j.axis, float)
-        jm = pin.JointModelRevoluteUnaligned(axis) if j.type == "R" else pin.JointModelPrismaticUnaligned(axis)
-        jid = model.addJoint(parent, jm, se3(placement), j.name)
+        jid = model.addJoint(parent, joint_model_of(j), se3(placement), j.name)
         jframe = model.addJointFrame(jid, -1)          # buildReducedModel re-parents frames through these
         B = se3(np.asarray(j.frame))
         body = pin.Inertia(link.mass, np.array(link.com), np.array(link.inertia))

@@ -29,15 +29,19 @@ def _transform(rng, scale=0.3):
     return T
 
 
-def _random_chain(rng, n):
-    """A chain of ``n`` revolute/prismatic joints, arbitrary axes, placements, offsets, base, tool and masses."""
+def _random_chain(rng, n, helical=0.0):
+    """A chain of ``n`` revolute/prismatic joints (a fraction ``helical`` of them helical, random pitches),
+    arbitrary axes, placements, offsets, base, tool and masses."""
     joints, links = [], []
     for i in range(n):
         kind = "P" if rng.random() < 0.35 else "R"
+        pitch = 0.0
+        if helical and rng.random() < helical:
+            kind, pitch = "H", rng.choice([-1.0, 1.0]) * rng.uniform(0.01, 0.3)
         A = rng.normal(size=(3, 3))
         joints.append(Joint(f"j{i + 1}", kind, origin=_transform(rng), axis=rng.normal(size=3),
                             offset=rng.uniform(-0.5, 0.5), frame=_transform(rng),
-                            motor_inertia=rng.uniform(0, 0.01), gear=rng.uniform(1, 50)))
+                            motor_inertia=rng.uniform(0, 0.01), gear=rng.uniform(1, 50), pitch=pitch))
         links.append(Link(f"l{i + 1}", mass=rng.uniform(0.5, 3.0), com=rng.uniform(-0.2, 0.2, 3),
                           inertia=A @ A.T * 0.01 + 0.01 * np.eye(3)))
     return kd.Robot(joints, links, base=_transform(rng, 1.0), tool=_transform(rng), name="random",
@@ -51,6 +55,7 @@ def _ur5e():
 
 ROBOTS = kd.models()
 CHAINS = [(seed, n) for seed, n in ((1, 1), (2, 3), (3, 5), (4, 7), (5, 9))]
+HELICAL_CHAINS = ((11, 1), (12, 4), (13, 7))  # random chains mixing R, P and H (helical) joints
 
 
 def _robots():
@@ -59,6 +64,20 @@ def _robots():
     yield pytest.param(_ur5e, id="ur5e-urdf")
     for seed, n in CHAINS:
         yield pytest.param(lambda seed=seed, n=n: _random_chain(np.random.default_rng(seed), n), id=f"chain{n}")
+    for seed, n in HELICAL_CHAINS:
+        yield pytest.param(lambda seed=seed, n=n: _helical_chain(seed, n), id=f"helical{n}")
+
+
+def _helical_chain(seed, n):
+    """A random chain with at least one helical joint (the first is helical when the draw gave none)."""
+    robot = _random_chain(np.random.default_rng(seed), n, helical=0.5)
+    if "H" not in robot.joint_types:
+        first = robot.joints[0]
+        joints = (Joint(first.name, "H", origin=first.origin, axis=first.axis, offset=first.offset,
+                        frame=first.frame, motor_inertia=first.motor_inertia, gear=first.gear, pitch=0.05),
+                  *robot.joints[1:])
+        robot = robot.replace(joints=joints)
+    return robot
 
 
 def _state(robot, rng):

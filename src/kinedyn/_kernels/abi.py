@@ -17,13 +17,15 @@ joint's drive data: reflected rotor inertia ``G² Jm``, joint-side viscous
 friction ``G² B`` and Coulomb friction ``|G| Tc±``.
 """
 
-KIN_WIDTH = 32
+KIN_WIDTH = 34
 ORIGIN = 0      # 12 slots: joint placement in the previous link frame
 AXIS = 12       # 3 slots: unit axis in the joint frame
-TYPE = 15       # the joint type code: REVOLUTE or PRISMATIC
+TYPE = 15       # the joint type code: REVOLUTE, PRISMATIC or HELICAL
 OFFSET = 16
 FLAGS = 17      # bit field: which of the shortcuts below apply
 FRAME = 18      # 12 slots: link frame in the moved joint frame
+# slots 30, 31: QMIN, QMAX (joint limits)
+PITCH = 32      # helical joints: translation along the axis per radian, m/rad (0 for R and P); slot 33 spare
 
 ORIGIN_IDENTITY = 1
 FRAME_IDENTITY = 2
@@ -49,7 +51,8 @@ GRAVITY = 0     # 3 slots in row n of the dyn block
 # Joint type codes (column TYPE of ``kin``). Python compiles only these; an unknown type is a ModelError there.
 REVOLUTE = 0.0
 PRISMATIC = 1.0
-TYPE_CODES = {"R": REVOLUTE, "P": PRISMATIC}
+HELICAL = 2.0       # a screw: rotation th = q + offset about the axis and translation PITCH * th along it
+TYPE_CODES = {"R": REVOLUTE, "P": PRISMATIC, "H": HELICAL}
 
 # Flag bits of the dynamics entry points (``flags``).
 FRICTION = 1        # add joint friction

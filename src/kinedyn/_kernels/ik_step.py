@@ -11,7 +11,7 @@ from numba import njit
 from ._cache import install as _install_cache
 from ._compile import kernel
 from .kinematics import compose, joint_frame, link_frame, read_pose
-from .abi import AXIS, NOT_FINITE, OK, REVOLUTE, TYPE
+from .abi import AXIS, HELICAL, NOT_FINITE, OK, PITCH, PRISMATIC, TYPE
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -94,12 +94,15 @@ def pose_axes(kin, q, Z):
 
 @njit(cache=True, inline="always")
 def jacobian_columns(kin, Z, px, py, pz, J):
-    """The tool Jacobian ``[z x (p - o); z]`` (revolute) or ``[z; 0]`` (prismatic) from ``Z`` into ``J``."""
+    """The tool Jacobian ``[z x (p - o); z]`` (revolute), ``[z; 0]`` (prismatic) or ``[z x (p - o) + h z; z]``
+    (helical, pitch ``h``) from ``Z`` into ``J``."""
     for i in range(kin.shape[0] - 2):
         zx, zy, zz = Z[3, i], Z[4, i], Z[5, i]
-        if kin[i, TYPE] == REVOLUTE:
+        if kin[i, TYPE] != PRISMATIC:
             dx, dy, dz = px - Z[0, i], py - Z[1, i], pz - Z[2, i]
-            J[0, i], J[1, i], J[2, i] = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
+            h = kin[i, PITCH] if kin[i, TYPE] == HELICAL else 0.0
+            J[0, i], J[1, i], J[2, i] = (zy * dz - zz * dy + h * zx, zz * dx - zx * dz + h * zy,
+                                         zx * dy - zy * dx + h * zz)
             J[3, i], J[4, i], J[5, i] = zx, zy, zz
         else:
             J[0, i], J[1, i], J[2, i] = zx, zy, zz

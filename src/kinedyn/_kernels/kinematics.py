@@ -14,8 +14,8 @@ from numba import njit
 
 from ._cache import install as _install_cache
 from ._compile import kernel
-from .abi import (AXIS, AXIS_Z, BAD_SHAPE, FLAGS, FRAME, FRAME_IDENTITY, NOT_FINITE, OFFSET, OK, ORIGIN,
-                  ORIGIN_IDENTITY, OVERFLOW, REVOLUTE, TYPE)
+from .abi import (AXIS, AXIS_Z, BAD_SHAPE, FLAGS, FRAME, FRAME_IDENTITY, HELICAL, NOT_FINITE, OFFSET, OK, ORIGIN,
+                  ORIGIN_IDENTITY, OVERFLOW, PITCH, PRISMATIC, TYPE)
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
@@ -72,15 +72,25 @@ def compose(T, kin, i, s):
 
 @njit(cache=True, inline="always")
 def move(T, kin, i, qi):
-    """``T @ motion(axis, qi + offset)`` for joint ``i`` (0-based)."""
+    """``T @ motion(axis, qi + offset)`` for joint ``i`` (0-based).
+
+    With ``th = qi + offset``: prismatic, a translation ``th`` along the axis;
+    revolute, a rotation ``th`` about it; helical, both, the translation
+    being ``pitch * th`` (the two commute: the rotation keeps its axis).
+    """
     r00, r01, r02, r10, r11, r12, r20, r21, r22, px, py, pz = T
     th = qi + kin[i, OFFSET]
     ax, ay, az = kin[i, AXIS], kin[i, AXIS + 1], kin[i, AXIS + 2]
-    if kin[i, TYPE] != REVOLUTE:
+    kind = kin[i, TYPE]
+    if kind == PRISMATIC:
         return (r00, r01, r02, r10, r11, r12, r20, r21, r22,
                 px + th * (r00 * ax + r01 * ay + r02 * az),
                 py + th * (r10 * ax + r11 * ay + r12 * az),
                 pz + th * (r20 * ax + r21 * ay + r22 * az))
+    if kind == HELICAL:
+        h = kin[i, PITCH] * th
+        px, py, pz = (px + h * (r00 * ax + r01 * ay + r02 * az), py + h * (r10 * ax + r11 * ay + r12 * az),
+                      pz + h * (r20 * ax + r21 * ay + r22 * az))
     c, s = np.cos(th), np.sin(th)
     if int(kin[i, FLAGS]) & AXIS_Z:
         return (c * r00 + s * r01, c * r01 - s * r00, r02,
@@ -160,7 +170,8 @@ def jacobian_into(kin, q, off, k, local, px0, py0, pz0, out):
     """Geometric Jacobian (6, min(k, n)) of a point of link ``k`` at ``q[off:]`` into ``out``.
 
     Column ``i``: ``[z_i x (p - o_i); z_i]`` for a revolute joint,
-    ``[z_i; 0]`` for a prismatic one, with ``p = p_k + R_k @ (px0, py0, pz0)``;
+    ``[z_i; 0]`` for a prismatic one, ``[z_i x (p - o_i) + h_i z_i; z_i]``
+    for a helical one of pitch ``h_i``, with ``p = p_k + R_k @ (px0, py0, pz0)``;
     rows ``[v; w]``; in link ``k``'s frame when ``local`` is non-zero.
     """
     n = kin.shape[0] - 2
@@ -185,10 +196,13 @@ def jacobian_into(kin, q, off, k, local, px0, py0, pz0, out):
     pz += r20 * px0 + r21 * py0 + r22 * pz0
     for i in range(m):
         zx, zy, zz = out[3, i], out[4, i], out[5, i]
-        if kin[i, TYPE] == REVOLUTE:
+        if kin[i, TYPE] != PRISMATIC:
             dx, dy, dz = px - out[0, i], py - out[1, i], pz - out[2, i]
             vx, vy, vz = zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx
             wx, wy, wz = zx, zy, zz
+            if kin[i, TYPE] == HELICAL:
+                h = kin[i, PITCH]
+                vx, vy, vz = vx + h * zx, vy + h * zy, vz + h * zz
         else:
             vx, vy, vz = zx, zy, zz
             wx, wy, wz = 0.0, 0.0, 0.0

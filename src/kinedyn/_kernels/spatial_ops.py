@@ -27,7 +27,8 @@ FASTMATH = {"contract", "nsz", "arcp"}
 
 from .kinematics import compose, move, read_pose
 from .abi import (ARMATURE, AXIS, AXIS_Z, COM, COULOMB_NEG, COULOMB_POS, FLAGS, FRAME, FRAME_IDENTITY, GRAVITY,
-                  INERTIA, KD_DYN, MASS, OFFSET, ORIGIN, ORIGIN_IDENTITY, REVOLUTE, TYPE, VISCOUS)
+                  HELICAL, INERTIA, KD_DYN, MASS, OFFSET, ORIGIN, ORIGIN_IDENTITY, PITCH, PRISMATIC, REVOLUTE,
+                  TYPE, VISCOUS)
 
 
 # sin and cos of a joint angle from one range reduction: x = k pi/2 + r with |r| <= pi/4 (Cody–Waite, pi/2 in
@@ -84,7 +85,7 @@ def subspace(kd, i, J):
     """Motion subspace ``S_i`` (6-tuple, angular first, world) of joint ``i`` from its frame ``J``.
 
     Revolute: ``(z, p x z)`` for the axis ``z`` through the point ``p``;
-    prismatic: ``(0, z)``.
+    prismatic: ``(0, z)``; helical of pitch ``h``: ``(z, p x z + h z)``.
     """
     if int(kd[i, FLAGS]) & AXIS_Z:
         zx, zy, zz = J[2], J[5], J[8]
@@ -93,10 +94,13 @@ def subspace(kd, i, J):
         zx = J[0] * ax + J[1] * ay + J[2] * az
         zy = J[3] * ax + J[4] * ay + J[5] * az
         zz = J[6] * ax + J[7] * ay + J[8] * az
-    if kd[i, TYPE] == REVOLUTE:
-        px, py, pz = J[9], J[10], J[11]
-        return zx, zy, zz, py * zz - pz * zy, pz * zx - px * zz, px * zy - py * zx
-    return 0.0, 0.0, 0.0, zx, zy, zz
+    if kd[i, TYPE] == PRISMATIC:
+        return 0.0, 0.0, 0.0, zx, zy, zz
+    px, py, pz = J[9], J[10], J[11]
+    if kd[i, TYPE] == HELICAL:
+        h = kd[i, PITCH]
+        return zx, zy, zz, py * zz - pz * zy + h * zx, pz * zx - px * zz + h * zy, px * zy - py * zx + h * zz
+    return zx, zy, zz, py * zz - pz * zy, pz * zx - px * zz, px * zy - py * zx
 
 
 @njit(cache=True, inline="always")

@@ -3,8 +3,9 @@
 The general form every builder compiles to: joint ``i`` (1-based) sits at the
 fixed placement ``origin`` (4, 4) relative to the frame of link ``i-1``; it
 rotates about, or slides along, the unit ``axis`` given in that joint frame by
-``q_i + offset``; the frame of link ``i`` is then ``frame`` (4, 4) relative to
-the moved joint frame::
+``q_i + offset`` (a helical joint, a screw, does both: it rotates by
+``th = q_i + offset`` and slides ``pitch * th`` along the axis); the frame of
+link ``i`` is then ``frame`` (4, 4) relative to the moved joint frame::
 
     T_{i-1,i}(q_i) = origin @ motion(axis, q_i + offset) @ frame
 
@@ -28,7 +29,7 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["Joint", "Link", "BOUNDS"]
+__all__ = ["Joint", "Link", "BOUNDS", "JOINT_TYPES", "ANGULAR"]
 
 #: Largest magnitude of each kind of parameter (SI units); see docs/robot-file.md "Bounds".
 BOUNDS = {
@@ -42,7 +43,13 @@ BOUNDS = {
     "coulomb": 1e9,         # N m
     "rate": 1e12,           # qd_max, tau_max when finite
     "gravity": 1e4,         # m/s², each component
+    "pitch": 1e6,           # m/rad: the lead per radian of a helical joint
 }
+
+#: Joint types: revolute, prismatic and helical (a screw: rotation and translation along one axis).
+JOINT_TYPES = {"R": "revolute", "P": "prismatic", "H": "helical"}
+#: The types whose ``q`` is an angle (rad): a helical joint's ``q`` is its rotation.
+ANGULAR = frozenset("RH")
 
 
 def _check_bound(values, kind: str, what: str, unit: str = "") -> None:
@@ -185,6 +192,28 @@ class Link(_Frozen):
                 f" inertia diag={number(np.diag(self.inertia))} kg m²)")
 
 
+def _pitch(raw, jtype: str, what: str) -> float:
+    """The validated pitch of a joint of type ``jtype``: non-zero and bounded for "H", 0 otherwise."""
+    from .reader import shown
+
+    try:
+        value = float(raw) if not isinstance(raw, (bool, str, bytes)) else None
+    except (TypeError, ValueError, OverflowError):
+        value = None
+    if value is None or not np.isfinite(value):
+        raise ModelError(f"{what}: pitch: expected a finite number (m/rad), got {shown(raw)}")
+    if jtype != "H":
+        if value != 0.0:
+            raise ModelError(f"{what}: pitch: only a helical joint (type 'H') has a pitch;"
+                             f" got {value:g} m/rad for a {JOINT_TYPES[jtype]} joint")
+        return 0.0
+    if value == 0.0:
+        raise ModelError(f"{what}: pitch: expected a non-zero pitch (m/rad) for a helical joint;"
+                         " a helical joint of pitch 0 is revolute: use type 'R'")
+    _check_bound(value, "pitch", f"{what}: pitch", " m/rad")
+    return value
+
+
 @dataclass(frozen=True, eq=False)
 class Joint(_Frozen):
     """One joint of a serial chain in the general placement + axis form.
@@ -192,8 +221,9 @@ class Joint(_Frozen):
     Parameters
     ----------
     name : str
-    type : {"R", "P"}
-        Revolute or prismatic.
+    type : {"R", "P", "H"}
+        Revolute, prismatic or helical (a screw joint: it turns by
+        ``th = q + offset`` about the axis and slides ``pitch * th`` along it).
     origin : array_like, shape (4, 4)
         Joint frame relative to the previous link frame, at ``q = 0``.
     axis : array_like, shape (3,)
@@ -217,9 +247,16 @@ class Joint(_Frozen):
     dh : dict or None
         The DH row this joint was built from (``a, alpha, d, theta``), kept
         so the robot file can be written back as it was given.
+    pitch : float
+        Helical joints only: the translation along the axis per radian of
+        rotation, m/rad (a lead screw of lead ``L`` per turn has
+        ``pitch = L / (2 pi)``); non-zero (a helical joint of pitch 0 is a
+        revolute joint: use type ``"R"``). Must be 0 for ``"R"`` and ``"P"``.
 
     >>> Joint("q1", "R").axis
     array([0., 0., 1.])
+    >>> Joint("screw", "H", pitch=0.005).pitch
+    0.005
     """
 
     name: str
@@ -236,13 +273,16 @@ class Joint(_Frozen):
     viscous: float = 0.0
     coulomb: np.ndarray = field(default_factory=lambda: np.zeros(2))
     dh: dict | None = None
+    pitch: float = 0.0
 
     def __post_init__(self):
         from .reader import shown
 
         what = f"joint {self.name!r}"
-        if self.type not in ("R", "P"):
-            raise ModelError(f"{what}: type: expected 'R' (revolute) or 'P' (prismatic), got {self.type!r}")
+        if self.type not in JOINT_TYPES:
+            raise ModelError(f"{what}: type: expected 'R' (revolute), 'P' (prismatic) or 'H' (helical),"
+                             f" got {self.type!r}")
+        object.__setattr__(self, "pitch", _pitch(self.pitch, self.type, what))
         origin = _frozen_array(self.origin, (4, 4), f"{what}: origin")
         frame = _frozen_array(self.frame, (4, 4), f"{what}: frame")
         _check_transform(origin, f"{what}: origin")
@@ -302,6 +342,8 @@ class Joint(_Frozen):
             parts = [f"origin xyz={number(self.origin[:3, 3])}", f"axis={number(self.axis)}"]
             if self.offset:
                 parts.append(f"offset={number(self.offset)}")
+        if self.type == "H":
+            parts.append(f"pitch={number(self.pitch)} m/rad")
         if np.isfinite(self.qlim).any():
             parts.append(f"qlim={number(self.qlim)}")
         parts += [f"{k}={number(getattr(self, k))}" for k in ("qd_max", "tau_max") if np.isfinite(getattr(self, k))]

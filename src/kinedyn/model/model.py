@@ -29,7 +29,7 @@ def _pack_transform(row: np.ndarray, start: int, T: np.ndarray) -> None:
 
 
 def compile_kinematics(joints, base, tool) -> np.ndarray:
-    """Pack joint placements, axes, types and offsets into the ``kin`` array."""
+    """Pack joint placements, axes, types, offsets and pitches into the ``kin`` array."""
     n = len(joints)
     kin = np.zeros((n + 2, L.KIN_WIDTH))
     for i, j in enumerate(joints):
@@ -40,6 +40,7 @@ def compile_kinematics(joints, base, tool) -> np.ndarray:
                              f" (expected one of {', '.join(L.TYPE_CODES)})")
         kin[i, L.TYPE] = L.TYPE_CODES[j.type]
         kin[i, L.OFFSET] = j.offset
+        kin[i, L.PITCH] = j.pitch
         _pack_transform(kin[i], L.FRAME, j.frame)
         flags = 0
         if np.array_equal(j.origin, np.eye(4)):
