@@ -49,15 +49,20 @@ def _matrix(T):
 
 
 def _motion(joint, qi):
-    """The symbolic 4x4 motion of ``joint`` at ``qi`` (Rodrigues for a revolute joint)."""
+    """The symbolic 4x4 motion of ``joint`` at ``qi``: a translation (prismatic), Rodrigues' rotation
+    (revolute), or both (helical: the rotation ``th`` and the translation ``pitch * th`` along the axis)."""
     import sympy as sp
 
     th = qi + _exact(joint.offset)
     x, y, z = (_exact(v) for v in joint.axis)
     T = sp.eye(4)
-    if joint.type == "P":
-        T[0, 3], T[1, 3], T[2, 3] = x * th, y * th, z * th
-        return T
+    if joint.type not in ("R", "P", "H"):
+        raise ArgumentError(f"robot: joint {joint.name!r}: no symbolic motion for joint type {joint.type!r}")
+    if joint.type != "R":
+        lead = th if joint.type == "P" else _exact(joint.pitch) * th
+        T[0, 3], T[1, 3], T[2, 3] = x * lead, y * lead, z * lead
+        if joint.type == "P":
+            return T
     c, s = sp.cos(th), sp.sin(th)
     v = 1 - c
     T[:3, :3] = sp.Matrix([[c + v * x * x, v * x * y - s * z, v * x * z + s * y],
@@ -265,7 +270,7 @@ def lagrange(robot, simplify=None, gravity=None) -> LagrangeModel:
     for i, (joint, link) in enumerate(zip(robot.joints, robot.links)):
         J = T * _matrix(joint.origin)
         z = J[:3, :3] * _matrix(np.asarray(joint.axis).reshape(3, 1))
-        axes.append(z if joint.type == "R" else sp.zeros(3, 1))
+        axes.append(sp.zeros(3, 1) if joint.type == "P" else z)   # revolute and helical joints turn
         T = (J * _motion(joint, q[i]) * _matrix(joint.frame)).applyfunc(simp)
         R, p = T[:3, :3], T[:3, 3]
         c = (p + R * _matrix(np.asarray(link.com).reshape(3, 1))).applyfunc(simp)

@@ -34,7 +34,8 @@ def uses_dh(robot) -> bool:
 def joint_table(robot) -> tuple[list[str], list[list[str]]]:
     """``(columns, rows)`` of the joint table: number, name, type, DH row or placement, axis, limits.
 
-    Limits are in rad, rad/s and N m for revolute joints (m, m/s, N for prismatic ones).
+    Limits are in rad, rad/s and N m for revolute and helical joints (m, m/s, N for prismatic ones).
+    A robot with a helical joint gets a ``pitch`` column (m/rad; ``-`` for the other joints).
 
     >>> import kinedyn as kd
     >>> cols, rows = joint_table(kd.load("planar2r"))
@@ -43,11 +44,15 @@ def joint_table(robot) -> tuple[list[str], list[list[str]]]:
     """
     dh = uses_dh(robot)
     cols = ["#", "name", "type"] + (["a", "alpha", "d", "theta"] if dh else ["origin xyz", "axis", "offset"])
+    helical = any(j.type == "H" for j in robot.joints)
+    cols += ["pitch"] if helical else []
     cols += ["qmin", "qmax", "qd max", "tau max"]
     rows = []
     for i, j in enumerate(robot.joints):
         geo = ([number(j.dh[k], 5) for k in ("a", "alpha", "d", "theta")] if dh
                else [number(j.origin[:3, 3]), number(j.axis), number(j.offset)])
+        if helical:
+            geo.append(number(j.pitch, 5) if j.type == "H" else "-")
         rows.append([str(i + 1), j.name, j.type, *geo, limit(j.qlim[0]), limit(j.qlim[1]), limit(j.qd_max),
                      limit(j.tau_max)])
     return cols, rows
@@ -108,7 +113,8 @@ def describe(robot) -> str:
     ...
     """
     out = header(robot)
-    out += _layout("joints (rad, m; limits rad, rad/s, N m)", *joint_table(robot))
+    pitch = "; pitch m/rad" if "H" in robot.joint_types else ""
+    out += _layout(f"joints (rad, m{pitch}; limits rad, rad/s, N m)", *joint_table(robot))
     if has_link_table(robot):
         out += _layout("links and drives", *link_table(robot))
     out.append(configurations(robot))

@@ -14,11 +14,13 @@ def from_dh(rows, convention: str = "standard", cls=RobotModel, **kwargs) -> Rob
     ----------
     rows : sequence of dict
         One mapping per joint with ``a``, ``alpha``, ``d``, ``theta`` (missing
-        ones are 0), ``type`` ("R" default, or "P") and optionally ``name``,
+        ones are 0), ``type`` ("R" default, "P", or "H" helical with its
+        ``pitch`` in m/rad) and optionally ``name``,
         ``qlim``, ``qd_max``, ``tau_max``, ``mass``, ``com``, ``inertia``,
         ``motor_inertia``, ``gear``, ``viscous``, ``coulomb`` — or the nested
         ``link``/``motor``/``friction`` sections of a robot file. For a
-        revolute joint ``theta`` is the offset added to ``q``; for a
+        revolute or helical joint ``theta`` is the offset added to ``q`` (a
+        helical joint also slides ``pitch * (q + theta)`` along ``z``); for a
         prismatic joint ``d`` is.
     convention : {"standard", "modified"}
         Standard: ``Rz(theta) Tz(d) Tx(a) Rx(alpha)``. Modified (Craig):

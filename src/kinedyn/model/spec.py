@@ -13,7 +13,7 @@ import numpy as np
 
 from .. import spatial
 from ..errors import ModelError
-from .joint import Joint, Link, _check_bound, _check_transform
+from .joint import ANGULAR, Joint, Link, _check_bound, _check_transform
 from .reader import key_names, shown, text_field
 
 _NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
@@ -25,8 +25,10 @@ FLAT_ALIASES = {"mass": ("link", "mass"), "com": ("link", "com"), "inertia": ("l
                 "gear": ("motor", "gear"), "G": ("motor", "gear"),
                 "viscous": ("friction", "viscous"), "B": ("friction", "viscous"),
                 "coulomb": ("friction", "coulomb"), "Tc": ("friction", "coulomb")}
-JOINT_KEYS = {"name", "type", "qlim", "qd_max", "tau_max", "link", "motor", "friction", "link_name",
+JOINT_KEYS = {"name", "type", "qlim", "qd_max", "tau_max", "link", "motor", "friction", "link_name", "pitch",
               *DH_KEYS, "origin", "axis", "offset", "frame", *FLAT_ALIASES}
+#: ``type:`` of a robot-file joint: the letter (R, P, H) or the word.
+TYPE_NAMES = {"R": "R", "P": "P", "H": "H", "revolute": "R", "prismatic": "P", "helical": "H"}
 
 
 def number(value, where: str, angle: bool = False, allow_inf: bool = False) -> float:
@@ -155,11 +157,20 @@ def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Join
     if unknown:
         raise ModelError(f"{at}: unknown fields {key_names(unknown)}")
     spec = _nest_flat_keys(spec)
-    jtype = spec.get("type", "R")
-    if jtype not in ("R", "P"):
-        raise ModelError(f"{at}: type: expected R (revolute) or P (prismatic), got {shown(jtype)}")
-    unit = 1.0 if jtype == "P" else None
+    raw_type = spec.get("type", "R")
+    jtype = TYPE_NAMES.get(raw_type) if isinstance(raw_type, str) else None
+    if jtype is None:
+        raise ModelError(f"{at}: type: expected R (revolute), P (prismatic) or H (helical; also spelled"
+                         f" revolute, prismatic, helical), got {shown(raw_type)}")
+    unit = None if jtype in ANGULAR else 1.0
     kw = {}
+    if jtype == "H" and "pitch" not in spec:
+        raise ModelError(f"{at}: pitch: a helical joint needs its pitch (m/rad: translation per radian)")
+    if "pitch" in spec:
+        if jtype != "H":
+            raise ModelError(f"{at}: pitch: only a helical joint (type: helical) has a pitch, this one is"
+                             f" type {jtype}")
+        kw["pitch"] = number(spec["pitch"], f"{at}: pitch")
     if convention in ("standard", "modified"):
         misplaced = {"origin", "axis", "offset", "frame"} & set(spec)
         if misplaced:
@@ -223,7 +234,13 @@ def joint_from_spec(spec, index: int, convention: str, where: str) -> tuple[Join
 
 
 def _dh_placement(convention: str, jtype: str, a: float, alpha: float, d: float, theta: float) -> dict:
-    """The general form of one DH row (see :mod:`kinedyn.model.joint`)."""
+    """The general form of one DH row (see :mod:`kinedyn.model.joint`).
+
+    A helical joint is placed as a revolute one (``theta`` its offset); it also
+    slides ``pitch * (q + theta)`` along the DH axis ``z``.
+    """
+    if jtype == "H":
+        jtype = "R"
     if convention == "standard":
         frame = spatial.transform(spatial.rotx(alpha), [a, 0.0, d if jtype == "R" else 0.0])
         origin = np.eye(4) if jtype == "R" else spatial.transform(spatial.rotz(theta))
@@ -240,6 +257,8 @@ def _dh_placement(convention: str, jtype: str, a: float, alpha: float, d: float,
 def joint_to_spec(joint: Joint, link: Link, convention: str) -> dict:
     """The robot-file mapping of one joint (inverse of :func:`joint_from_spec`)."""
     spec = {"name": joint.name, "type": joint.type}
+    if joint.type == "H":
+        spec["pitch"] = float(joint.pitch)
     if convention in ("standard", "modified"):
         spec.update({k: float(joint.dh[k]) for k in DH_KEYS})
     else:

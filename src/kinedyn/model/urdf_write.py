@@ -63,7 +63,8 @@ def to_string(model: RobotModel) -> str:
     by a fixed joint; a kinedyn ``<link_frame>`` element (ignored by other
     tools) tells :func:`read` to use it as the link frame. Joint offsets are
     folded into the joint origins. Gravity, the named configurations and
-    those link frames go into the ``<kinedyn>`` element. Motor rotor inertia
+    those link frames go into the ``<kinedyn>`` element. A helical joint has no
+    URDF form: a model with one is refused (``ModelError``). Motor rotor inertia
     and gear ratios have no URDF form and are not written (an XML comment in
     the file says so); asymmetric Coulomb friction is written as its mean.
 
@@ -76,6 +77,10 @@ def to_string(model: RobotModel) -> str:
     """
     import xml.etree.ElementTree as ET
 
+    helical = [j.name for j in model.joints if j.type == "H"]
+    if helical:  # URDF's joint types are revolute, continuous, prismatic, fixed, floating and planar
+        raise ModelError(f"{model.name}: joint {helical[0]!r} is helical (a screw joint), which URDF cannot"
+                         " express (no helical joint type); write a robot file (robot.to_yaml) instead")
     link_names, joint_names = set(), {j.name for j in model.joints}
     root_name = _unique("world", {model.base_name, *(k.name for k in model.links)}) \
         if not np.array_equal(model.base, np.eye(4)) else None
