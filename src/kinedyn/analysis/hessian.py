@@ -1,15 +1,17 @@
 """Derivatives of the geometric Jacobian with respect to the joint values (the kinematic Hessian).
 
 For the Jacobian of a point ``p`` fixed on a link, columns ``[v_i; w_i]``
-in the base frame (``w_i = z_i`` for a revolute joint, 0 for a prismatic
-one), a joint ``j`` moves everything beyond it rigidly, so
+in the base frame (``w_i = z_i`` for a revolute or helical joint, 0 for a
+prismatic one; ``v_i = w_i x (p - o_i) + h_i w_i`` for a helical joint of
+pitch ``h_i``), a joint ``j`` moves everything beyond it rigidly, so
 
 * ``dw_i/dq_j = w_j x w_i`` for ``j < i``, and 0 for ``j >= i``;
 * ``dv_i/dq_j = w_j x v_i`` for ``j <= i``, and ``w_i x v_j`` for ``j > i``
 
 (e.g. R. Haschke, "Kinematic Hessian", or K. M. Lynch and F. C. Park,
 *Modern Robotics*, 2017, sec. 5.1; the prismatic cases come out right
-because ``w`` is zero for a prismatic joint). ``dv_i/dq_j`` is the second
+because ``w`` is zero for a prismatic joint, the helical ones because the
+term ``h_i w_i`` turns with ``w_i``). ``dv_i/dq_j`` is the second
 derivative ``d^2 p / dq_i dq_j``, symmetric in ``i, j``.
 
 :func:`hessian` is the public face (``robot.hessian(q)``). For a batch it applies

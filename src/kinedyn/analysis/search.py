@@ -61,7 +61,7 @@ def _limits(robot):
 
 def _wrapped_distance(robot, a, b) -> float:
     d = np.asarray(a) - np.asarray(b)
-    rev = np.array([t == "R" for t in robot.joint_types])
+    rev = np.array([t == "R" for t in robot.joint_types])   # a helical joint a turn away is elsewhere: no wrap
     d = np.where(rev, (d + np.pi) % (2 * np.pi) - np.pi, d)
     return float(np.abs(d).max())
 

@@ -94,7 +94,7 @@ def default_rows(robot) -> tuple:
 def sampling_box(robot) -> tuple[np.ndarray, np.ndarray]:
     """Lower and upper bounds of the sampled joint values (unlimited joints: [-pi, pi] rad or [-1, 1] m)."""
     lo, hi = robot.qlim
-    wide = np.array([np.pi if t == "R" else 1.0 for t in robot.joint_types])
+    wide = np.array([1.0 if t == "P" else np.pi for t in robot.joint_types])   # revolute, helical: rad
     return np.where(np.isfinite(lo), lo, -wide), np.where(np.isfinite(hi), hi, wide)
 
 
@@ -172,6 +172,7 @@ def reach_box(robot):
     """Centre and radius of a ball that holds every tool position (:func:`kinedyn.kinematics.ik_task.reach_bound`)."""
     c, r = reach_bound(robot)
     if not np.isfinite(r):
-        raise ArgumentError(f"voxel: {robot.name} has a prismatic joint without limits, so its reach is unbounded;"
+        raise ArgumentError(f"voxel: {robot.name} has a prismatic or helical joint without limits, so its reach is"
+                            " unbounded;"
                             " give the joint limits")
     return np.asarray(c, dtype=float), float(r)

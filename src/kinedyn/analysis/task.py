@@ -81,7 +81,7 @@ def sample_configurations(robot, count: int, seed: int = _SEED) -> np.ndarray:
     count = _budget.count(count, "starts", "starts", low=0)
     _budget.memory(8.0 * count * robot.n, "starts", "the starting configurations")
     lo, hi = robot.qlim
-    wide = np.array([np.pi if t == "R" else 1.0 for t in robot.joint_types])
+    wide = np.array([1.0 if t == "P" else np.pi for t in robot.joint_types])   # revolute, helical: rad
     lo = np.where(np.isfinite(lo), lo, -wide)
     hi = np.where(np.isfinite(hi), hi, wide)
     return np.random.default_rng(seed).uniform(lo, hi, size=(count, robot.n))

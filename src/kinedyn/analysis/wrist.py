@@ -2,7 +2,9 @@
 
 A revolute column ``[v; z]`` of the Jacobian of a point ``p`` has
 ``v = z x (p - o)`` for any point ``o`` on the joint axis, so ``p + z x v``
-lies on the axis: the axes come out of one Jacobian and one ``fk``.
+lies on the axis: the axes come out of one Jacobian and one ``fk``. (A
+helical column has ``v = z x (p - o) + h z``; ``z x (h z) = 0``, so the
+same point lies on its axis.)
 
 **Spherical wrist.** The last three joints are revolute and their axes meet
 in one point, the wrist centre, at every configuration (checked at the zero
@@ -26,7 +28,9 @@ cannot move in, to 1e-6) and its Hessian is negative (maximum reach,
 stretched out) or positive (minimum reach, folded in) semidefinite, to 1e-7
 of its scale; a reach of zero is a minimum. A saddle is a singularity inside
 the workspace. Joint limits are not considered. Not assessed (``None``) when
-the first joint is prismatic.
+the first joint is prismatic or helical (a helical second joint counts as
+prismatic: the distance from the first axis). A concurrent wrist is
+three revolute joints (a helical one moves the centre along its axis).
 """
 
 from __future__ import annotations

@@ -87,8 +87,8 @@ def parse_numbers(text: str, option: str, count: int | None = None) -> np.ndarra
 
 
 def to_radians(robot, q: np.ndarray) -> np.ndarray:
-    """Revolute entries from degrees to radians (prismatic ones stay metres)."""
-    revolute = np.array([t == "R" for t in robot.joint_types])
+    """Revolute and helical entries from degrees to radians (prismatic ones stay metres)."""
+    revolute = np.array([t != "P" for t in robot.joint_types])
     return np.where(revolute, np.radians(q), q)
 
 
@@ -199,7 +199,7 @@ def apply_lock(robot, text, deg: bool = False):
             x = float(value)
         except ValueError:
             raise ArgumentError(f"--lock: expected a number for {key}, got {value!r}") from None
-        if deg and robot.joints[robot.joint_names.index(key)].type == "R":
+        if deg and robot.joints[robot.joint_names.index(key)].type != "P":   # revolute or helical: an angle
             x = float(np.radians(x))
         joints.append(key)
         values.append(x)

@@ -51,9 +51,10 @@ def target_pose(robot, pose, T, from_q, deg: bool) -> np.ndarray:
 
 
 def _angles(robot, q, deg: bool):
-    """Joint values for display: round-off below 1e-10 (rad, m) shown as 0, revolute ones in degrees if asked."""
+    """Joint values for display: round-off below 1e-10 (rad, m) shown as 0, angles (revolute, helical) in degrees
+    if asked."""
     q = np.where(np.abs(q) < 1e-10, 0.0, q)
-    return np.where([t == "R" for t in robot.joint_types], np.degrees(q), q) if deg else q
+    return np.where([t != "P" for t in robot.joint_types], np.degrees(q), q) if deg else q
 
 
 def _describe_target(robot, T) -> str:
@@ -64,7 +65,7 @@ def _describe_target(robot, T) -> str:
 
 def _joint_header(robot, deg):
     unit = "deg" if deg else "rad"
-    return [f"q{i + 1} ({unit if t == 'R' else 'm'})" for i, t in enumerate(robot.joint_types)]
+    return [f"q{i + 1} ({'m' if t == 'P' else unit})" for i, t in enumerate(robot.joint_types)]
 
 
 @app.command()

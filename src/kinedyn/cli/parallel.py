@@ -70,7 +70,7 @@ def configuration(mech, qa=None, pose=None, deg: bool = False):
             return mech.config(text).copy(), f"configuration {text!r}"
         values = parse_numbers(qa, "--qa", len(mech.actuated))
         if deg:
-            revolute = np.array([mech.joint_types[j] == "R" for j in mech.actuated])
+            revolute = np.array([mech.joint_types[j] != "P" for j in mech.actuated])   # angles: R and H
             values = np.where(revolute, np.radians(values), values)
         sol = solve_fk(mech, values)
         how = "forward kinematics from --qa"

@@ -215,7 +215,7 @@ def _units(robot) -> tuple[str, str, str]:
     kinds = set(robot.joint_types)
     if kinds == {"P"}:
         return "m/s", "m/s²", "N"
-    if kinds == {"R"}:
+    if kinds <= {"R", "H"}:   # a helical joint's q is an angle, its effort a torque
         return "rad/s", "rad/s²", "N·m"
     return "rad/s|m/s", "rad/s²|m/s²", "N·m|N"
 

@@ -104,7 +104,8 @@ def com_jacobian(robot, q) -> np.ndarray:
     arg = Q if batched else Q[0]
     N, n = len(Q), robot.n
     # One Jacobian of frame n's origin o: column i is [v_i; w_i] with v_i = w_i x (o - a_i) (revolute, a_i on
-    # the axis) or the axis (prismatic, w_i = 0), so a point p moved by joint i has w_i x (p - a_i) = v_i + w_i x (p - o).
+    # the axis; helical adds h_i w_i) or the axis (prismatic, w_i = 0), so a point p moved by joint i has
+    # velocity v_i + w_i x (p - o) (a rigid motion, whatever the joint type).
     J = jacobian(robot, arg, n).reshape(N, 6, n)
     T = fk_all(robot, arg).reshape(N, n + 1, 4, 4)
     c = np.array([link.com for link in robot.links])                             # (n, 3), link frames

@@ -37,13 +37,14 @@ from .base import base_parameters
 
 __all__ = ["excite", "Excitation", "FourierTrajectory", "default_limits"]
 
-#: Default velocity and acceleration limits where the robot gives none (revolute, prismatic).
-DEFAULT_QD_MAX = {"R": 1.0, "P": 0.25}
-DEFAULT_QDD_MAX = {"R": 3.0, "P": 1.0}
+#: Default velocity and acceleration limits where the robot gives none (revolute, prismatic, helical: its
+#: q is an angle, as a revolute joint's).
+DEFAULT_QD_MAX = {"R": 1.0, "P": 0.25, "H": 1.0}
+DEFAULT_QDD_MAX = {"R": 3.0, "P": 1.0, "H": 3.0}
 #: Instants per period of the highest harmonic at which the final motion is checked against the limits.
 CHECK_DENSITY = 512
 #: Half-range used for an unlimited joint (rad, m) around its start.
-UNLIMITED_RANGE = {"R": np.pi, "P": 0.5}
+UNLIMITED_RANGE = {"R": np.pi, "P": 0.5, "H": np.pi}
 
 
 def _series(a, b, w, q0, t):

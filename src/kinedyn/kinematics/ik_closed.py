@@ -169,6 +169,8 @@ def family_of(robot):
 def _match(robot):
     """The family, parameters and frames of ``robot``'s closed form, or None (computed once per model)."""
     found = None
+    if "H" in robot.joint_types:   # every family is of revolute and prismatic joints: a screw matches none
+        return None
     dh = dh_table(robot)
     if dh is not None:
         for fam in FAMILIES:
@@ -192,6 +194,12 @@ def _match(robot):
 
 def _no_closed_form(robot) -> NoClosedFormError:
     names = ", ".join(f.NAME for f in FAMILIES)
+    if "H" in robot.joint_types:
+        screw = robot.joint_names[robot.joint_types.index("H")]
+        return NoClosedFormError(f"robot: {robot.name} ({robot.n} joints {robot.joint_types}) has no closed-form"
+                                 f" inverse kinematics here: joint {screw!r} is helical, and the closed forms"
+                                 f" ({names}) are of revolute and prismatic joints. Use robot.ik(T), the"
+                                 " numerical solver, which works for every arm")
     return NoClosedFormError(f"robot: {robot.name} ({robot.n} joints {robot.joint_types}) has no closed-form inverse"
                              f" kinematics here: its joint axes have none of the structures of {names}. Use"
                              " robot.ik(T), the numerical solver, which works for every arm")

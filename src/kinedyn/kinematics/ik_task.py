@@ -11,6 +11,7 @@ import numpy as np
 
 from .._validate import as_array, as_float_array
 from ..errors import ArgumentError
+from ..model.joint import ANGULAR
 from .fk import fk_all
 from .jacobian import jacobian
 
@@ -59,10 +60,11 @@ def _build_setup(robot) -> _Setup:
 def _limit_rows(robot, joint_limits: bool) -> np.ndarray:
     """The kernel's ``lim`` array (see :mod:`kinedyn._kernels.ik`)."""
     lo, hi = robot.qlim
-    revolute = np.array([t == "R" for t in robot.joint_types])
+    revolute = np.array([t in ANGULAR for t in robot.joint_types])   # q is an angle (helical too)
     if not joint_limits:
         lo, hi = np.full(robot.n, -np.inf), np.full(robot.n, np.inf)
-    full_turn = revolute & (hi - lo >= 2 * np.pi)
+    # only a revolute joint may wrap by whole turns: a helical joint's turn also moves it along its axis
+    full_turn = np.array([t == "R" for t in robot.joint_types]) & (hi - lo >= 2 * np.pi)
     lim = np.zeros((7, robot.n))
     lim[0] = np.where(full_turn, -np.inf, lo)
     lim[1] = np.where(full_turn, np.inf, hi)
@@ -162,7 +164,8 @@ def reach_bound(robot) -> tuple[np.ndarray, float]:
     ``c`` lies on the axis of joint 1 (the foot of the next joint's
     origin), ``r`` sums the lengths of the chain's segments between joint
     origins: a revolute joint turns its segment without changing its
-    length, a prismatic one stretches it at most to its limits. A target
+    length, a prismatic one stretches it at most to its limits, a helical one
+    does both (turns it and slides it ``pitch * (q + offset)``). A target
     farther than ``r`` from ``c`` is out of reach for certain.
 
     >>> import kinedyn as kd
@@ -178,8 +181,9 @@ def reach_bound(robot) -> tuple[np.ndarray, float]:
         v = (j.frame @ after)[:3, 3]
         if j.type == "R":
             segments.append(np.linalg.norm(v))
-        else:
-            ends = [lo[i] + j.offset, hi[i] + j.offset]
+        else:  # |R v + s a| = |v + s a| for a rotation R about a: the helical slide s = pitch (q + offset)
+            scale = j.pitch if j.type == "H" else 1.0
+            ends = [scale * (lo[i] + j.offset), scale * (hi[i] + j.offset)]
             segments.append(max(np.linalg.norm(v + t * j.axis) for t in ends) if np.isfinite(ends).all()
                             else np.inf)
     first = robot.joints[0]

@@ -2,7 +2,9 @@
 
 The geometric Jacobian of link ``k`` is the lecture's ``J_k``: column ``i``
 (joint ``i <= k``) is ``[z_{i-1} x (p - p_{i-1}); z_{i-1}]`` for a revolute
-joint and ``[z_{i-1}; 0]`` for a prismatic one, where ``z_{i-1}`` is the
+joint, ``[z_{i-1}; 0]`` for a prismatic one and
+``[z_{i-1} x (p - p_{i-1}) + h z_{i-1}; z_{i-1}]`` for a helical one of pitch
+``h`` (m/rad), where ``z_{i-1}`` is the
 joint axis, ``p_{i-1}`` a point on it and ``p`` the point whose velocity is
 asked for. Joints after ``k`` do not move link ``k``, so ``J_k`` has ``k``
 columns. Rows are ordered ``[v; w]``.

@@ -350,3 +350,24 @@ class Joint(_Frozen):
         if self.gear != 1 or self.motor_inertia:
             parts.append(f"gear={number(self.gear)}, motor_inertia={number(self.motor_inertia)}")
         return f"Joint({self.name!r}, {self.type}, " + ", ".join(parts) + ")"
+
+    def motion(self, value: float) -> np.ndarray:
+        """The joint's motion (4, 4) at ``value = q + offset``: turn, slide, or both (helical).
+
+        Revolute: the rotation by ``value`` about ``axis``; prismatic: the
+        translation ``value * axis``; helical: the rotation and the
+        translation ``pitch * value * axis`` (they commute).
+
+        >>> Joint("s", "H", pitch=0.01).motion(np.pi / 2).round(4)[:3, 3].tolist()
+        [0.0, 0.0, 0.0157]
+        """
+        from ..spatial import axis_angle
+
+        T = np.eye(4)
+        if self.type == "P":
+            T[:3, 3] = self.axis * value
+            return T
+        T[:3, :3] = axis_angle(self.axis, value)
+        if self.type == "H":
+            T[:3, 3] = self.axis * (self.pitch * value)
+        return T

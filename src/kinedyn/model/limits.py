@@ -14,6 +14,8 @@ import warnings
 
 import numpy as np
 
+from .joint import ANGULAR
+
 #: Values within this fraction of the joint's range (at least 1e-9 rad or m) of a limit count as inside:
 #: a limit written back and read again, a solver's last bit.
 MARGIN = 1e-9
@@ -65,7 +67,7 @@ def limit_message(robot, q, name: str = "q", deg: bool = False) -> str | None:
     Q = np.asarray(q, dtype=float).reshape(-1, robot.n)
     joint = robot.joints[j]
     lo, hi = joint.qlim
-    revolute = joint.type == "R"
+    revolute = joint.type in ANGULAR   # a helical joint's q is its angle
     value = Q[row, j]
     if deg and revolute:
         shown, limits, unit = np.degrees(value), np.degrees([lo, hi]), "deg"

@@ -32,17 +32,8 @@ import numpy as np
 from .. import spatial
 from .._validate import as_float_array
 from ..errors import ArgumentError
-from .joint import Link
+from .joint import ANGULAR, Link
 from .urdf_tree import composite_inertia
-
-
-def _motion(joint, value: float) -> np.ndarray:
-    T = np.eye(4)
-    if joint.type == "R":
-        T[:3, :3] = spatial.axis_angle(joint.axis, value)
-    else:
-        T[:3, 3] = np.asarray(joint.axis) * value
-    return T
 
 
 def _indices(robot, joints) -> list:
@@ -141,12 +132,12 @@ def lock(robot, joints, q):
     pending, moved, current = np.eye(4), False, -1
     for i, (j, link) in enumerate(zip(robot.joints, robot.links)):
         if i in values:
-            pending = pending @ j.origin @ _motion(j, values[i] + j.offset) @ j.frame
+            pending = pending @ j.origin @ j.motion(values[i] + j.offset) @ j.frame
             moved = True
             bodies[current].append((link.mass, pending @ spatial.transform(translation=link.com), link.inertia,
                                     link))
             target = "the base (no dynamics)" if current < 0 else names[current]
-            unit = "rad" if j.type == "R" else "m"
+            unit = "rad" if j.type in ANGULAR else "m"
             notes.append(f"{j.name} = {values[i]:.6g} {unit}: {link.name} merged into {target}")
             continue
         joints_out.append(dataclasses.replace(j, origin=pending @ j.origin, dh=None) if moved else j)

@@ -8,6 +8,7 @@ import numpy as np
 
 from .. import _budget
 from ..errors import ArgumentError
+from .joint import ANGULAR
 
 #: The range of an unlimited revolute joint: ``[-UNLIMITED_REVOLUTE, UNLIMITED_REVOLUTE]`` rad (one full turn).
 UNLIMITED_REVOLUTE = np.pi
@@ -30,8 +31,9 @@ def random_q(robot, N=None, seed=None, prismatic_range=None) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n,) or (N, n)
-        A revolute joint without limits is drawn from ``[-pi, pi]``
-        (:data:`UNLIMITED_REVOLUTE`): every angle once.
+        A revolute or helical joint without limits is drawn from ``[-pi, pi]``
+        (:data:`UNLIMITED_REVOLUTE`): every angle once (for a helical joint,
+        one turn of its screw).
 
     Raises
     ------
@@ -44,7 +46,7 @@ def random_q(robot, N=None, seed=None, prismatic_range=None) -> np.ndarray:
     ((1000, 6), True)
     """
     lo, hi = (np.array(v, dtype=float) for v in robot.qlim)
-    revolute = np.array([t == "R" for t in robot.joint_types])
+    revolute = np.array([t in ANGULAR for t in robot.joint_types])   # helical joints too: q is an angle
     free_r = revolute & ~(np.isfinite(lo) & np.isfinite(hi))
     lo[free_r & ~np.isfinite(lo)] = -UNLIMITED_REVOLUTE
     hi[free_r & ~np.isfinite(hi)] = UNLIMITED_REVOLUTE

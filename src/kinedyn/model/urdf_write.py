@@ -45,12 +45,6 @@ def _unique(name: str, taken: set) -> str:
     return out
 
 
-def _motion(joint, value: float) -> np.ndarray:
-    if joint.type == "R":
-        return spatial.transform(spatial.axis_angle(joint.axis, value))
-    return spatial.transform(translation=np.asarray(joint.axis) * value)
-
-
 def to_string(model: RobotModel) -> str:
     """The URDF text of ``model``: kinematics, limits, inertials and joint-side friction.
 
@@ -125,7 +119,7 @@ def to_string(model: RobotModel) -> str:
         el = ET.SubElement(robot, "joint", name=j.name, type=kind)
         ET.SubElement(el, "parent", link=frames[i])
         ET.SubElement(el, "child", link=child)
-        _origin(el, j.origin @ _motion(j, j.offset))
+        _origin(el, j.origin @ j.motion(j.offset))
         ET.SubElement(el, "axis", xyz=_vec(j.axis))
         limits = {"effort": _num(j.tau_max if np.isfinite(j.tau_max) else 0.0),
                   "velocity": _num(j.qd_max if np.isfinite(j.qd_max) else 0.0)}

@@ -75,10 +75,13 @@ class AssemblyModes(Result):
 
 
 def _key(types: str, q: np.ndarray, scale: float) -> np.ndarray:
-    """Joint values with revolute angles as (cos, sin): equal keys, same configuration."""
+    """Joint values with revolute angles as (cos, sin): equal keys, same configuration.
+
+    A helical joint's angle stays as it is: a turn further is another place along its axis.
+    """
     parts = []
     for t, v in zip(types, q):
-        parts += [np.cos(v), np.sin(v)] if t == "R" else [v / scale]
+        parts += [np.cos(v), np.sin(v)] if t == "R" else [v] if t == "H" else [v / scale]
     return np.array(parts)
 
 
@@ -97,7 +100,7 @@ def _distinct(mech, sols, ref: np.ndarray, dedupe_tol: float) -> tuple:
 
 def _random_q(mech, rng) -> np.ndarray:
     lo, hi = mech.qlim
-    span = np.array([np.pi if t == "R" else mech.scale for t in mech.joint_types])
+    span = np.array([mech.scale if t == "P" else np.pi for t in mech.joint_types])
     lo = np.where(np.isfinite(lo), lo, -span)
     hi = np.where(np.isfinite(hi), hi, span)
     return rng.uniform(lo, hi)

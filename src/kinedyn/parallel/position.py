@@ -103,7 +103,10 @@ class PositionSolution(Result):
 
 
 def wrap_joints(mech, q: np.ndarray, skip=()) -> np.ndarray:
-    """Revolute joints moved by whole turns into their limits (or into (-pi, pi] when unlimited)."""
+    """Revolute joints moved by whole turns into their limits (or into (-pi, pi] when unlimited).
+
+    Helical joints are not moved: a whole turn of a screw is another pose.
+    """
     q = np.array(q, dtype=float)
     lo, hi = mech.qlim
     for i, t in enumerate(mech.joint_types):

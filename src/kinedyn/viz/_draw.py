@@ -63,8 +63,8 @@ def links(ax, polyline, planar: bool, alpha: float = 1.0, lw: float = 4.0, color
 
 
 def joints(ax, points, types: str, planar: bool, alpha: float = 1.0, size: float = 60):
-    """Joint markers (revolute: round, prismatic: square); returns the two scatter collections."""
-    revolute = np.array([t == "R" for t in types])
+    """Joint markers (revolute and helical, which turn: round; prismatic: square); returns the two collections."""
+    revolute = np.array([t != "P" for t in types])
     out = []
     for mask, marker, color in ((revolute, "o", JOINT_R), (~revolute, "s", JOINT_P)):
         p = points[mask]

@@ -323,7 +323,7 @@ def plot_arm(robot, q, path=None, *, ellipsoids=False, singular: bool = True, fr
         ax.plot([], [], color="none", label=marks.scale_label(drawn[0].scale, [e.kind for e in drawn], planar))
     _draw.set_limits(ax, lo, hi, planar)
     if title is None:
-        qdeg = [np.degrees(v) if t == "R" else v for v, t in zip(q0, robot.joint_types)]
+        qdeg = [v if t == "P" else np.degrees(v) for v, t in zip(q0, robot.joint_types)]
         state = ""
         if rep is not None:
             state = ("singular: loses " + "; ".join(rep.lost_labels()) if rep.singular

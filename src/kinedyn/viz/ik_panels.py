@@ -69,7 +69,7 @@ def _target(robot, pose) -> np.ndarray:
 def _panel_title(s, robot) -> str:
     branch = s.label.replace(", wrist", "\nwrist")
     wrist = ", ".join(f"q{j + 1} = {np.degrees(s.q[j]):.0f}°" for j in range(max(robot.n - 3, 0), robot.n)
-                      if robot.joint_types[j] == "R")
+                      if robot.joint_types[j] != "P")
     return f"{branch}\n{wrist}" + ("" if s.within_limits else "\n(outside the joint limits)")
 
 

@@ -40,7 +40,7 @@ def units(types: str, order: int) -> str:
     rev = ("rad", "rad/s", "rad/s²", "N·m")[order]
     pri = ("m", "m/s", "m/s²", "N")[order]
     kinds = set(types)
-    return rev if kinds <= {"R"} else pri if kinds <= {"P"} else f"{rev} or {pri}"
+    return rev if kinds <= {"R", "H"} else pri if kinds <= {"P"} else f"{rev} or {pri}"   # helical q: an angle
 
 
 def _limits(ax, r, robot, data, colors):

@@ -54,7 +54,7 @@ def planar_rows(robot):
 def slider_range(robot, i: int, size: float) -> tuple[float, float]:
     """Limits of joint ``i``'s slider (SI units): the joint limits, or ±π (±the arm's size) where unlimited."""
     lo, hi = robot.qlim[:, i]
-    default = np.pi if robot.joint_types[i] == "R" else size
+    default = size if robot.joint_types[i] == "P" else np.pi   # revolute and helical joints: an angle
     return (float(lo) if np.isfinite(lo) else -default, float(hi) if np.isfinite(hi) else default)
 
 
@@ -113,7 +113,7 @@ class ArmSession:
         self.sv_scale = self._reference_scale()
         g = arm_geometry(robot, np.array([robot.configs[k] for k in robot.configs] + [self.q]))
         aim_camera(server, *g.extent())
-        self.revolute = np.array([t == "R" for t in robot.joint_types])
+        self.revolute = np.array([t != "P" for t in robot.joint_types])   # angles: revolute and helical
         self._build_gui(degrees)
 
     # -- set-up -------------------------------------------------------------------------------------------------

@@ -113,7 +113,7 @@ class MechanismSession:
             self.sliders = []
             lim = mech.qlim
             for j in self.act:
-                revolute = mech.joint_types[j] == "R"
+                revolute = mech.joint_types[j] != "P"   # an angle (revolute or helical)
                 lo, hi = lim[:, j]
                 default = np.pi if revolute else self.size
                 lo = float(lo) if np.isfinite(lo) else -default
