@@ -9,6 +9,7 @@ source: >-
   The links are uniform rods (inertia m l^2 / 12 about the com).
 convention: standard
 gravity: [0, 0, -9.81]
+task: xyz                           # three joints: the tool's position
 joints:
   - name: screw
     type: helical
