@@ -59,11 +59,15 @@ def test_type_codes_are_compiled_from_the_abi():
     assert robot._kin[:robot.n, abi.TYPE].tolist() == [abi.TYPE_CODES[j.type] for j in robot.joints]
     assert abi.PRISMATIC in robot._kin[:robot.n, abi.TYPE]
 
-    class Helical:  # a joint type the kernels do not have
-        name, type, origin, frame, axis, offset = "h", "H", np.eye(4), np.eye(4), np.array([0.0, 0.0, 1.0]), 0.0
+    screw = kd.Robot([Joint("h", "H", pitch=0.25)])
+    assert screw._kin[0, abi.TYPE] == abi.HELICAL and screw._kin[0, abi.PITCH] == 0.25
 
-    with pytest.raises(ModelError, match="h.*type.*'H'"):
-        compile_kinematics([Helical()], np.eye(4), np.eye(4))
+    class Spherical:  # a joint type the kernels do not have
+        name, type, origin, frame, axis, offset = "s", "S", np.eye(4), np.eye(4), np.array([0.0, 0.0, 1.0]), 0.0
+        pitch = 0.0
+
+    with pytest.raises(ModelError, match="s.*type.*'S'"):
+        compile_kinematics([Spherical()], np.eye(4), np.eye(4))
 
 
 def test_one_compiled_array_owned_by_the_model():
