@@ -293,3 +293,18 @@ def test_cli_info_shows_type_and_pitch(capsys):
     joints = json.loads(capsys.readouterr().out)["joints"]
     assert joints[0]["type"] == "H" and joints[0]["pitch"] == pytest.approx(0.02 / (2 * np.pi), rel=1e-15)
     assert "pitch" not in joints[1]
+
+
+def test_batches_and_regressor_of_a_helical_chain():
+    """Batched fk, jacobian, rnea, fdyn equal the single calls row by row; the regressor reproduces rnea."""
+    rng = np.random.default_rng(17)
+    robot = _chain(rng, "HRHP")
+    Q, QD, QDD = (rng.normal(size=(4, robot.n)) for _ in range(3))
+    T, J = robot.fk(Q), robot.jacobian(Q)
+    tau, qdd = robot.rnea(Q, QD, QDD), robot.fdyn(Q, QD, QDD)
+    for i in range(len(Q)):
+        assert np.array_equal(T[i], robot.fk(Q[i])) and np.array_equal(J[i], robot.jacobian(Q[i]))
+        assert np.abs(tau[i] - robot.rnea(Q[i], QD[i], QDD[i])).max() < 1e-12
+        assert np.abs(qdd[i] - robot.fdyn(Q[i], QD[i], QDD[i])).max() < 1e-10
+        Y = robot.regressor(Q[i], QD[i], QDD[i])
+        assert np.abs(Y @ robot.dynamic_parameters() - tau[i]).max() < 1e-10
