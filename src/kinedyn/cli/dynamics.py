@@ -122,7 +122,7 @@ def dynamics(robot: RobotArg, q: Annotated[Optional[str], typer.Option(
     out.print(table)
     out.print("tau has to balance gravity, drive the arm against friction, overcome the centrifugal and Coriolis"
               " forces and the external load, and still produce the acceleration: tau = M qdd + C qd + G +"
-              " friction - J^T F (units N m for revolute, N for prismatic joints).")
+              " friction - J^T F (units N m for revolute and helical, N for prismatic joints).")
     if terms:
         labels = list(r.joint_names)
         out.print(matrix_table(M, "M(q), joint-space inertia (rotor inertia on the diagonal)", labels, labels))

@@ -17,7 +17,8 @@ from .. import _dispatch
 
 
 def rnea(robot, q, qd, qdd, gravity=None, f_ext=None, friction=True) -> np.ndarray:
-    """Joint torques (forces, for prismatic joints) for the motion ``(q, qd, qdd)``: inverse dynamics.
+    """Joint torques (forces, for prismatic joints; torques about the screw, for helical ones) for the motion
+    ``(q, qd, qdd)``: inverse dynamics.
 
     Recursive Newton–Euler algorithm, R. Featherstone, *Rigid Body Dynamics
     Algorithms*, Springer 2008, Table 5.1, evaluated in base coordinates:
