@@ -217,6 +217,14 @@ def test_ik_on_a_helical_chain():
     assert abs(sol.q[0] - 5.0) < 1e-7           # the screw's height fixes its angle: 5 rad, not 5 - 2 pi
     with pytest.raises(NoClosedFormError, match="'screw' is helical"):
         robot.ik_all(robot.fk(robot.configs["ready"]))
+    arm = kd.load("planar2r")                      # its DH table has a closed form; with a screw shoulder, none
+    j = arm.joints[0]
+    screwed = arm.replace(joints=(Joint(j.name, "H", origin=j.origin, frame=j.frame, dh=j.dh, pitch=0.01),
+                                  arm.joints[1]))
+    from kinedyn.kinematics.ik_closed import family_of
+    assert family_of(arm) is not None and family_of(screwed) is None
+    with pytest.raises(NoClosedFormError, match="'shoulder' is helical"):
+        screwed.ik_all(screwed.fk([0.3, 0.4]))
 
 
 def test_limits_and_sampling_treat_a_helical_q_as_an_angle():
