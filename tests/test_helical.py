@@ -316,3 +316,16 @@ def test_batches_and_regressor_of_a_helical_chain():
         assert np.abs(qdd[i] - robot.fdyn(Q[i], QD[i], QDD[i])).max() < 1e-10
         Y = robot.regressor(Q[i], QD[i], QDD[i])
         assert np.abs(Y @ robot.dynamic_parameters() - tau[i]).max() < 1e-10
+
+
+def test_whole_turn_wrapping_leaves_helical_joints_alone():
+    """Parallel position solving and IK setup wrap revolute angles by whole turns, never a helical one."""
+    from types import SimpleNamespace
+
+    from kinedyn.kinematics.ik_task import setup
+    from kinedyn.parallel.position import wrap_joints
+    legs = SimpleNamespace(joint_types="RHR", qlim=np.array([[-np.inf, -np.inf, -1.0], [np.inf, np.inf, 1.0]]))
+    q = wrap_joints(legs, [7.0, 7.0, 7.0 - 2 * np.pi])
+    assert q[0] == pytest.approx(7.0 - 2 * np.pi) and q[1] == 7.0 and q[2] == pytest.approx(7.0 - 2 * np.pi)
+    free = kd.Robot([Joint("r", "R"), Joint("h", "H", pitch=0.01), Joint("h2", "H", pitch=0.01, qlim=[-7, 7])])
+    assert setup(free).lim[4].tolist() == [1.0, 0.0, 0.0]        # only the revolute joint may wrap (row 4)
