@@ -261,6 +261,28 @@ def test_bad_input_is_named():
             puma.ik(*args, **kwargs)
 
 
+def test_every_call_form_gives_the_same_solution():
+    """q0 as a name or numbers, T as lists, read-only, Fortran-ordered or integer: the same bits as arrays."""
+    panda = kd.load("panda")
+    T = panda.fk([0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.7])
+    ref = panda.ik(T, q0=np.array(panda.configs["ready"]))
+    frozen = T.copy()
+    frozen.flags.writeable = False
+    forms = [dict(T=T, q0="ready"), dict(T=T.tolist(), q0=list(panda.configs["ready"])), dict(T=frozen),
+             dict(T=np.asfortranarray(T)), dict(T=tuple(map(tuple, T)), q0=tuple(panda.configs["ready"]))]
+    for form in forms:
+        sol = panda.ik(**form)
+        assert np.array_equal(sol.q, ref.q) and sol.iterations == ref.iterations and sol.reason == ref.reason
+    arm = kd.load("planar2r")
+    whole = np.array([[0, -1, 0, 1], [1, 0, 0, 1], [0, 0, 1, 0], [0, 0, 0, 1]])   # integers: the elbow at 90 deg
+    a, b = arm.ik(whole, q0=[0.3, 0.2]), arm.ik(whole.astype(float), q0=np.array([0.3, 0.2]))
+    assert a.success and np.array_equal(a.q, b.q) and a.iterations == b.iterations
+    with pytest.raises(errors.ArgumentError, match="q0: .*no configuration 'redy'.*did you mean 'ready'"):
+        panda.ik(T, q0="redy")
+    with pytest.raises(errors.ArgumentError, match="T"):
+        panda.ik([[1, 2], ["a", None]])
+
+
 def test_empty_batch_and_result_objects():
     """An empty batch gives empty arrays; results print and serialise."""
     from kinedyn.cli.common import jsonable

@@ -140,19 +140,28 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
     lim = s.lim if joint_limits is True else s.lim_free if joint_limits is False else None
     if lim is None:
         raise ArgumentError(f"joint_limits: expected True or False, got {joint_limits!r}")
-    out = np.empty(robot.n + INFO)
+    if type(q0) is str:
+        q0 = s.named_q0(robot, q0)
+    if type(T) is list or type(T) is tuple:
+        T = _as_float(T)
     status = -1
-    # numba would silently truncate a float max_iter / restarts / seed: only plain ints take the fast path
-    if type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int) \
-            and max_iter <= _budget.CAPS["iterations"] and restarts <= _budget.CAPS["restarts"] \
-            and (warm_start is False or warm_start is True):
+    # The fast path takes what the kernel's signature takes, checked here: a call numba refuses costs ~100 us
+    # (its TypeError explains every signature). numba would silently truncate a float max_iter / restarts /
+    # seed: only plain ints go. Everything else (batches, other dtypes, bad input) is validated first.
+    if (type(T) is np.ndarray and T.ndim == 2 and T.dtype == np.float64 and T.flags.c_contiguous
+            and (q0 is None or type(q0) is np.ndarray and q0.ndim == 1 and q0.dtype == np.float64
+                 and q0.flags.c_contiguous and q0.flags.writeable)
+            and type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int)
+            and 0 < max_iter <= _budget.CAPS["iterations"] and 0 <= restarts <= _budget.CAPS["restarts"]
+            and (warm_start is False or warm_start is True) and T.flags.writeable):
+        out = np.empty(robot.n + INFO)
         try:
             status = K.solve(robot._kin, T, s.q0 if q0 is None else q0, lim, w, tol_p, tol_r, max_iter, restarts,
                              0 if seed is None else seed, out)
-        except (TypeError, OverflowError):
+        except (TypeError, OverflowError):      # a seed beyond int64; TypeError: a case not foreseen above
             pass
-    if status == 0:
-        return _single(robot, s, out, w, mask_text, T, max_iter)
+        if status == 0:
+            return _single(robot, s, out, w, mask_text, T, max_iter)
     return _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, lim, seed, warm_start)
 
 
@@ -183,6 +192,14 @@ def _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, 
         solver = K.solve_path if warm_start else K.solve_batch
         solver(robot._kin, Ts, Q0, lim, w, tol_p, tol_r, max_iter, restarts, seed, out)
     return _batch(robot, s, out, w, mask_text, Ts, max_iter)
+
+
+def _as_float(T):
+    """``T`` (nested lists) as a float array, or unchanged if it is not numbers (validation names it then)."""
+    try:
+        return np.array(T, dtype=float)
+    except (TypeError, ValueError):
+        return T
 
 
 def _reach_distance(s, w, T) -> float:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import as_array, as_float_array
+from .._validate import as_array, as_float_array, as_q
 from ..errors import ArgumentError
 from .fk import fk_all
 from .jacobian import jacobian
@@ -24,7 +24,16 @@ _NAMED_MASKS = {"all": "xyz wxyz", "pose": "xyz wxyz", "full": "xyz wxyz", "posi
 class _Setup:
     """What the solver needs of a robot, computed once: limit arrays, default q0 and mask, reach."""
 
-    __slots__ = ("lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks")
+    __slots__ = ("lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks", "named")
+
+    def named_q0(self, robot, name: str) -> np.ndarray:
+        """The configuration ``name`` as the kernel's ``q0`` (a private copy, kept), or the ArgumentError."""
+        q = self.named.get(name)
+        if q is None:
+            q = as_q(robot, name, "q0")[0][0]      # the error names q0 and lists the configurations
+            if len(self.named) < 64:
+                self.named[name] = q
+        return q
 
     def task_of(self, weights: np.ndarray, key) -> np.ndarray:
         """The kernel's ``task`` array: the weights, then the reach centre and radius."""
@@ -51,6 +60,7 @@ def _build_setup(robot) -> _Setup:
     s.q0 = _default_q0(robot)
     s.centre, s.reach = reach_bound(robot)
     s.tasks = {}
+    s.named = {}
     weights, s.mask, s.mask_problem = _default_mask(robot)
     s.task = None if weights is None else s.task_of(weights, None)
     return s
