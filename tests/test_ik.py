@@ -281,6 +281,11 @@ def test_every_call_form_gives_the_same_solution():
         panda.ik(T, q0="redy")
     with pytest.raises(errors.ArgumentError, match="T"):
         panda.ik([[1, 2], ["a", None]])
+    for bad in (T > 0.5, T.astype(complex)):                   # refused, never converted
+        with pytest.raises(errors.ArgumentError, match="T: expected an array of numbers"):
+            panda.ik(bad)
+    with pytest.raises(errors.ArgumentError, match="q0: expected an array of numbers"):
+        panda.ik(T, q0=np.ones(7, dtype=bool))
 
 
 def test_empty_batch_and_result_objects():

@@ -142,18 +142,19 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
         raise ArgumentError(f"joint_limits: expected True or False, got {joint_limits!r}")
     if type(q0) is str:
         q0 = s.named_q0(robot, q0)
-    if type(T) is list or type(T) is tuple:
+    elif q0 is not None and not _kernel_ready(q0):
+        q0 = _as_float(q0)
+    if not _kernel_ready(T):
         T = _as_float(T)
     status = -1
     # The fast path takes what the kernel's signature takes, checked here: a call numba refuses costs ~100 us
-    # (its TypeError explains every signature). numba would silently truncate a float max_iter / restarts /
-    # seed: only plain ints go. Everything else (batches, other dtypes, bad input) is validated first.
-    if (type(T) is np.ndarray and T.ndim == 2 and T.dtype == np.float64 and T.flags.c_contiguous
-            and (q0 is None or type(q0) is np.ndarray and q0.ndim == 1 and q0.dtype == np.float64
-                 and q0.flags.c_contiguous and q0.flags.writeable)
+    # (its TypeError explains every signature); the kernel checks shapes, finiteness and the rigid transform
+    # itself. numba would silently truncate a float max_iter / restarts / seed: only plain ints go. Everything
+    # else (batches, bad input) is validated first.
+    if (_kernel_ready(T) and T.ndim == 2 and (q0 is None or _kernel_ready(q0) and q0.ndim == 1)
             and type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int)
             and 0 < max_iter <= _budget.CAPS["iterations"] and 0 <= restarts <= _budget.CAPS["restarts"]
-            and (warm_start is False or warm_start is True) and T.flags.writeable):
+            and (warm_start is False or warm_start is True)):
         out = np.empty(robot.n + INFO)
         try:
             status = K.solve(robot._kin, T, s.q0 if q0 is None else q0, lim, w, tol_p, tol_r, max_iter, restarts,
@@ -194,12 +195,22 @@ def _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, 
     return _batch(robot, s, out, w, mask_text, Ts, max_iter)
 
 
-def _as_float(T):
-    """``T`` (nested lists) as a float array, or unchanged if it is not numbers (validation names it then)."""
+def _kernel_ready(x) -> bool:
+    """Whether ``x`` is what the kernel's signature takes: a C-contiguous, writable float64 array."""
+    return type(x) is np.ndarray and x.dtype == np.float64 and x.flags.c_contiguous and x.flags.writeable
+
+
+def _as_float(x):
+    """``x`` (nested lists, ints, a read-only or Fortran-ordered array) as a fresh float64 array; else unchanged.
+
+    Only integers and floats are converted; the rest (booleans, complex, strings, ragged lists) is left to
+    the validation, which refuses it by name.
+    """
     try:
-        return np.array(T, dtype=float)
+        raw = np.asarray(x)
     except (TypeError, ValueError):
-        return T
+        return x
+    return np.array(raw, dtype=np.float64, order="C") if raw.dtype.kind in "fiu" else x
 
 
 def _reach_distance(s, w, T) -> float:
