@@ -261,6 +261,19 @@ def test_bad_input_is_named():
             puma.ik(*args, **kwargs)
 
 
+def test_near_the_solution_convergence_is_quadratic(rng):
+    """From 1e-2 rad of a regular solution, Gauss-Newton's quadratic rate (1e-2, 1e-4, 1e-8, 1e-16) takes <= 5 steps."""
+    for name in ("panda", "puma560", "ur5"):
+        robot = kd.load(name)
+        lo, hi = robot.qlim
+        Q = rng.uniform(np.maximum(lo, -3.0) + 0.3, np.minimum(hi, 3.0) - 0.3, size=(20, robot.n))
+        for q in Q:
+            if robot.condition(q) > 1e3:                     # the quadratic rate needs a regular solution
+                continue
+            sol = robot.ik(robot.fk(q + rng.uniform(-1e-2, 1e-2, size=robot.n)), q0=q, restarts=0)
+            assert sol.success and sol.iterations <= 5, (name, q, sol)
+
+
 def test_every_call_form_gives_the_same_solution():
     """q0 as a name or numbers, T as lists, read-only, Fortran-ordered or integer: the same bits as arrays."""
     panda = kd.load("panda")

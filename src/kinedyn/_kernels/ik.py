@@ -22,13 +22,24 @@ cross its limit is put onto it while the step of the others is solved again.
 Revolute joints whose range spans a full turn iterate unclamped and are
 returned at the angle nearest to the initial guess inside their range.
 
+A run starts with the damping ``lambda_0 = min(LAMBDA0, E_0)`` (relative
+to the largest diagonal entry of ``J^T W J``; ``E_0`` is the error at the
+start), and the damping is held to the order of the error, ``lambda <=
+TAIL lambda_0 E / E_0``: near the solution the iteration becomes
+Gauss-Newton and converges quadratically, as with the damping ``lambda = ||e||^2`` of N. Yamashita and M. Fukushima, "On the
+rate of convergence of the Levenberg-Marquardt method", Computing Suppl.
+15, 2001, pp. 239-249, or Sugihara's ``lambda = E + w_n`` (T. Sugihara,
+"Solvability-unconcerned inverse kinematics by the Levenberg-Marquardt
+method", IEEE Trans. Robotics 27(5), 2011).
+
 A run ends when it converges, when it stops descending (E falls by less
 than WINDOW_DROP over WINDOW iterations while the damping is not coming
-down, or three steps in a row gain almost nothing), when the damping
-saturates, or after ``max_iter`` iterations. Then it restarts from a random
-configuration inside the limits drawn from a seeded SplitMix64 stream, the
-same stream for every target, so that a batch solves each target exactly
-as a single call does.
+down from above LAMBDA_LOW, three steps in a row gain almost nothing, or
+FLAT_STEPS steps in a row blocked by a joint limit gain less than
+FLAT_GAIN), when the damping saturates, or after ``max_iter`` iterations.
+Then it restarts from a random configuration inside the limits drawn from
+a seeded SplitMix64 stream, the same stream for every target, so that a
+batch solves each target exactly as a single call does.
 
 Output layout (one row per target, ``n + INFO`` floats): the joint values,
 then position error (m), orientation error (rad), iterations, restarts
@@ -61,9 +72,13 @@ OUT_OF_REACH_RUNS = 3
 from .abi import BAD_OPTION  # noqa: E402
 
 CHUNK = 16          # targets per parallel chunk
-LAMBDA0 = 1e-1      # initial damping, relative to the largest diagonal entry of J^T W J
+LAMBDA0 = 1e-1      # initial damping min(LAMBDA0, E_0), relative to the largest diagonal entry of J^T W J
+TAIL = 100.0        # after each accepted step lambda <= TAIL * lambda_0 * E / E_0 (E_0: the run's start)
 WINDOW = 5          # iterations over which a run must descend ...
 WINDOW_DROP = 0.9   # ... to below this fraction of its error
+LAMBDA_LOW = 1e-3   # ... unless the damping is still coming down from above this (relative, like LAMBDA0)
+FLAT_GAIN = 0.01    # a step with a joint blocked by its limit that lowers E by less than this fraction ...
+FLAT_STEPS = 3      # ... this many times in a row: the run is stalled at the limit
 TWO_PI = 2.0 * np.pi
 
 
@@ -128,7 +143,10 @@ def solve_one(kin, tt, to, q0, qo, lim, w, tol_p, tol_r, max_iter, restarts, see
         nu = 2.0
         scale = 1.0
         slow = 0
+        flat = 0
         fresh = False
+        E_start = E
+        lam_start = 1.0
         E_window = E
         lam_window = np.inf
         for it in range(max_iter):
@@ -152,7 +170,8 @@ def solve_one(kin, tt, to, q0, qo, lim, w, tol_p, tol_r, max_iter, restarts, see
                     for i in range(n):
                         scale = max(scale, A[i, i])
                     scale = max(scale, 1e-12)
-                    lam = LAMBDA0 * scale
+                    lam = min(LAMBDA0, E_start) * scale    # near the target, damping of the order of E
+                    lam_start = lam
                 fresh = True
             if not bounded_step(A, g, lam, q, lim, fixed, free, L, b, dq, n):
                 lam *= nu
@@ -169,10 +188,16 @@ def solve_one(kin, tt, to, q0, qo, lim, w, tol_p, tol_r, max_iter, restarts, see
                 qt[i] = min(max(q[i] + dq[i], lim[LO, i]), lim[HI, i])
             tx, ty, tz = evaluate(kin, qt, Zt, tt, to, et)
             En = weighted_energy(et, w)
+            blocked = False
+            for i in range(n):
+                blocked = blocked or not free[i]
+            flat = flat + 1 if blocked and not En < (1.0 - FLAT_GAIN) * E else 0
             if En < E:
                 rho = (E - En) / pred if pred > 0.0 else 1.0
                 t = 2.0 * rho - 1.0
                 lam *= max(1.0 / 3.0, 1.0 - t * t * t)
+                # lambda of the order of E near the solution: the undamped Gauss-Newton tail, quadratic
+                lam = min(lam, TAIL * lam_start * (En / E_start))
                 nu = 2.0
                 slow = slow + 1 if E - En < 1e-6 * E and rho < 0.5 else 0
                 E = En
@@ -191,25 +216,25 @@ def solve_one(kin, tt, to, q0, qo, lim, w, tol_p, tol_r, max_iter, restarts, see
                 if p * p <= tol_p2 and r * r <= tol_r2:
                     run_status = CONVERGED
                     break
-                if slow >= 3:
+                if slow >= 3 or flat >= FLAT_STEPS:
                     run_status = STALLED
                     break
             else:
                 lam *= nu
                 nu *= 2.0
-                if lam > 1e10 * scale or step < 1e-15:
+                if lam > 1e10 * scale or step < 1e-15 or flat >= FLAT_STEPS:
                     run_status = STALLED
                     break
             if (it + 1) % WINDOW == 0:
-                # no real descent over the window, and not because the damping is still coming down
-                if E > WINDOW_DROP * E_window and lam > 0.01 * lam_window:
+                # no real descent over the window, and not because the damping is still coming down from high
+                if E > WINDOW_DROP * E_window and (lam > 0.01 * lam_window or lam < LAMBDA_LOW * scale):
                     run_status = STALLED
                     break
                 E_window = E
                 lam_window = lam
         if run_status == STALLED:
             for i in range(n):
-                if fixed[i]:
+                if fixed[i] or flat >= FLAT_STEPS and (q[i] <= lim[LO, i] or q[i] >= lim[HI, i]):
                     run_status = AT_LIMIT
         if best_here:
             best_status = run_status
