@@ -17,6 +17,15 @@ are solved from one fixed initial guess (Franka's ``ready`` pose) by
 "verified" re-checks every returned q with our fk: success only if the
 position and orientation errors are <= 1e-9 (m, rad) and q is inside the
 limits. Each solver's own flag is shown too.
+
+The ratio columns divide each time per solve by ik_LM's in the same run:
+"/ ik_LM 1e-9" by ik_LM at our accuracy (tol tightened: the goal's peer,
+at most 0.5), "/ ik_LM default" by ik_LM with its defaults (1.4 mm).
+kinedyn is timed in the call forms users write: q0 as an array, as the
+name "ready", and T as nested lists. A profile follows the table:
+iterations per solve (distribution), restarts, the first run's success,
+time per iteration and the Python cost of a call (a target already met at
+q0: no iteration, one fk), beside ik_LM's iterations and searches.
 """
 
 from __future__ import annotations
@@ -45,6 +54,7 @@ def verified(robot, Q, T):
 
 
 def run_kinedyn(robot, T, q0, tol=TOL):
+    """One pose per call; ``T`` a sequence of targets (arrays or nested lists), ``q0`` an array or a name."""
     robot.ik(T[0], q0=q0, tol=tol)                          # compile / warm up
     best, sols = np.inf, None
     for _ in range(2):
@@ -52,7 +62,34 @@ def run_kinedyn(robot, T, q0, tol=TOL):
         sols = [robot.ik(Tj, q0=q0, tol=tol) for Tj in T]
         best = min(best, time.perf_counter() - t)
     Q = np.array([s.q for s in sols])
-    return (np.mean([s.success for s in sols]), Q, np.mean([s.iterations for s in sols]), best / len(T))
+    return (np.mean([s.success for s in sols]), Q, np.mean([s.iterations for s in sols]), best / len(T), sols)
+
+
+def profile(robot, T, q0, sols, t_one, rtb_sols):
+    """Iterations, restarts and time per iteration of the one-pose-per-call run; the Python cost of a call."""
+    import timeit
+
+    its = np.array([s.iterations for s in sols])
+    rs = np.array([s.restarts for s in sols])
+    status = np.bincount([s.status for s in sols], minlength=5)
+    here = robot.fk(q0)
+    call = min(timeit.repeat(lambda: robot.ik(here, q0=q0), number=2000, repeat=5)) / 2000
+    fk = min(timeit.repeat(lambda: robot.fk(q0), number=2000, repeat=5)) / 2000
+    first = robot.ik(T, q0=q0, restarts=0)
+    print(f"kinedyn: iterations per solve mean {its.mean():.1f}, median {np.median(its):.0f}, p90"
+          f" {np.percentile(its, 90):.0f}, p99 {np.percentile(its, 99):.0f}, max {its.max()};"
+          f" restarts mean {rs.mean():.2f} (solves with none {np.mean(rs == 0):.3f}, max {rs.max()});"
+          f" outcomes {dict(zip(('converged', 'max_iter', 'stalled', 'at_limit', 'out_of_reach'), status.tolist()))}")
+    print(f"kinedyn: the first run (from q0, no restart) converges for {first.success.mean():.3f},"
+          f" in {first.iterations[first.success].mean():.1f} iterations on average;"
+          f" {t_one / its.mean() * 1e6:.2f} us per iteration (call cost included);"
+          f" a call whose target is met at q0 (0 iterations) {call * 1e6:.2f} us, of which fk {fk * 1e6:.2f} us")
+    if rtb_sols:
+        its = np.array([s.iterations for s in rtb_sols])
+        searches = np.array([s.searches for s in rtb_sols])
+        print(f"RTB ik_LM (tol 5e-19): iterations per solve mean {its.mean():.1f}, median {np.median(its):.0f},"
+              f" p90 {np.percentile(its, 90):.0f}; searches mean {searches.mean():.2f}"
+              f" (one search {np.mean(searches == 1):.3f})")
 
 
 def run_kinedyn_batch(robot, T, q0):
@@ -67,11 +104,13 @@ def run_kinedyn_batch(robot, T, q0):
 
 def run_rtb(ets, T, q0, tol):
     ets.ik_LM(T[0], q0=q0.copy(), tol=tol)
-    t = time.perf_counter()
-    sols = [ets.ik_LM(Tj, q0=q0.copy(), tol=tol) for Tj in T]
-    dt = time.perf_counter() - t
+    dt, sols = np.inf, None
+    for _ in range(2):                                      # best of 2, as for kinedyn
+        t = time.perf_counter()
+        sols = [ets.ik_LM(Tj, q0=q0.copy(), tol=tol) for Tj in T]
+        dt = min(dt, time.perf_counter() - t)
     return (np.mean([s.success for s in sols]), np.array([s.q for s in sols]),
-            np.mean([s.iterations for s in sols]), dt / len(T))
+            np.mean([s.iterations for s in sols]), dt / len(T), sols)
 
 
 def run_pinocchio(robot, T, q0, it_max=1000, damp=1e-6, dt=0.1):
@@ -120,13 +159,18 @@ def main():
     print(f"panda, {args.poses} random reachable poses (seed {args.seed}), all from q0 = ready\n")
 
     rows = []
-    ok, Qs, its, t_one = run_kinedyn(robot, T, q0)
+    ok, Qs, its, t_one, sols = run_kinedyn(robot, T, q0)
     rows.append(["kinedyn ik (one pose per call)", ok, verified(robot, Qs, T).mean(), its, t_one])
+    ok, Qs, its, t, _ = run_kinedyn(robot, T, "ready")
+    rows.append(["kinedyn ik, q0='ready' (by name)", ok, verified(robot, Qs, T).mean(), its, t])
+    ok, Qs, its, t, _ = run_kinedyn(robot, [Tj.tolist() for Tj in T], q0)
+    rows.append(["kinedyn ik, T as nested lists", ok, verified(robot, Qs, T).mean(), its, t])
     ok, Qs, its, t_batch = run_kinedyn_batch(robot, T, q0)
     rows.append(["kinedyn ik (batched, one call)", ok, verified(robot, Qs, T).mean(), its, t_batch])
-    ok, Qs, its, t_loose = run_kinedyn(robot, T, q0, tol=1.4e-3)
+    ok, Qs, its, t_loose, _ = run_kinedyn(robot, T, q0, tol=1.4e-3)
     rows.append(["kinedyn ik, tol 1.4e-3 (~ RTB's default)", ok, verified(robot, Qs, T).mean(), its, t_loose])
-    t_rtb = None
+    t_rtb = t_tight = None
+    rtb_sols = None
     try:
         import roboticstoolbox as rtb
 
@@ -134,10 +178,10 @@ def main():
         Qc = rng.uniform(*robot.qlim, size=(100, robot.n))
         diff = max(np.abs(ets.fkine(q).A - robot.fk(q)).max() for q in Qc)
         print(f"RTB Panda (ETS, to panda_link8) vs kinedyn panda: max |fk difference| {diff:.1e}")
-        ok, Qs, its, t_rtb = run_rtb(ets, T, q0, 1e-6)
+        ok, Qs, its, t_rtb, _ = run_rtb(ets, T, q0, 1e-6)
         rows.append(["RTB ik_LM (defaults: tol 1e-6 on E)", ok, verified(robot, Qs, T).mean(), its, t_rtb])
-        ok, Qs, its, t = run_rtb(ets, T, q0, 5e-19)
-        rows.append(["RTB ik_LM (tol 5e-19 on E: |e| < 1e-9)", ok, verified(robot, Qs, T).mean(), its, t])
+        ok, Qs, its, t_tight, rtb_sols = run_rtb(ets, T, q0, 5e-19)
+        rows.append(["RTB ik_LM (tol 5e-19 on E: |e| < 1e-9)", ok, verified(robot, Qs, T).mean(), its, t_tight])
     except ImportError as err:
         print(f"roboticstoolbox not available ({err}); skipped")
     try:
@@ -148,12 +192,16 @@ def main():
         print(f"pinocchio not available ({err}); skipped")
 
     body = [[name, f"{ok:.4f}", f"{ver:.4f}", f"{its:.1f}", f"{t * 1e6:.1f}",
-             f"{t / t_rtb:.2f}" if t_rtb else "-"] for name, ok, ver, its, t in rows]
+             f"{t / t_tight:.2f}" if t_tight else "-", f"{t / t_rtb:.2f}" if t_rtb else "-"]
+            for name, ok, ver, its, t in rows]
     print()
     print(table(body, ["solver", "success (own)", "success (verified)", "mean iterations", "us per solve",
-                       "time / RTB ik_LM"]))
+                       "/ ik_LM 1e-9", "/ ik_LM default"]))
     print("\nverified: fk(q) within 1e-9 m and 1e-9 rad of the target and q inside the joint limits."
-          " Targets: time per solve at most half of ik_LM's, success at least ik_LM's.")
+          " '/ ik_LM 1e-9': time per solve over ik_LM's at the same accuracy (tol 5e-19 on E), same run;"
+          " '/ ik_LM default': over ik_LM's with its defaults (1.4 mm). Targets: '/ ik_LM 1e-9' at most 0.5,"
+          " verified success at least ik_LM's.\n")
+    profile(robot, T, q0, sols, t_one, rtb_sols)
 
 
 if __name__ == "__main__":
