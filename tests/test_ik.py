@@ -279,6 +279,9 @@ def test_every_call_form_gives_the_same_solution():
     panda = kd.load("panda")
     T = panda.fk([0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.7])
     ref = panda.ik(T, q0=np.array(panda.configs["ready"]))
+    built = kd.kinematics.IKSolution(ref.q, True, ref.residual, ref.iterations, ref.restarts, "converged", 0, ref.mask)
+    assert ref.success and repr(ref) == repr(built) and ref.to_dict().keys() == built.to_dict().keys()
+    assert all(np.array_equal(v, built.to_dict()[k]) for k, v in ref.to_dict().items())
     frozen = T.copy()
     frozen.flags.writeable = False
     forms = [dict(T=T, q0="ready"), dict(T=T.tolist(), q0=list(panda.configs["ready"])), dict(T=frozen),

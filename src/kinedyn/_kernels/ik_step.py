@@ -153,7 +153,9 @@ def damped_solve(A, lam, free, L, b, n):
     """Solve ``(A + lam I) x = b`` over the ``free`` joints by Cholesky, in place in ``b``.
 
     Rows and columns of the other joints are dropped (their ``x`` is 0).
-    Returns False if the matrix is not positive definite.
+    ``L``'s diagonal holds the reciprocals ``1 / L_ii``: one division per
+    row instead of one per entry (the divisions are the factorisation's
+    latency chain). Returns False if the matrix is not positive definite.
     """
     for i in range(n):
         for j in range(i + 1):
@@ -166,19 +168,19 @@ def damped_solve(A, lam, free, L, b, n):
             if i == j:
                 if not s > 0.0:
                     return False
-                L[i, i] = np.sqrt(s)
+                L[i, i] = 1.0 / np.sqrt(s)
             else:
-                L[i, j] = s / L[j, j]
+                L[i, j] = s * L[j, j]
     for i in range(n):
         s = b[i] if free[i] else 0.0
         for k in range(i):
             s -= L[i, k] * b[k]
-        b[i] = s / L[i, i]
+        b[i] = s * L[i, i]
     for i in range(n - 1, -1, -1):
         s = b[i]
         for k in range(i + 1, n):
             s -= L[k, i] * b[k]
-        b[i] = s / L[i, i]
+        b[i] = s * L[i, i]
     return True
 
 

@@ -147,11 +147,13 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
     if not _kernel_ready(T):
         T = _as_float(T)
     status = -1
-    # The fast path takes what the kernel's signature takes, checked here: a call numba refuses costs ~100 us
-    # (its TypeError explains every signature); the kernel checks shapes, finiteness and the rigid transform
-    # itself. numba would silently truncate a float max_iter / restarts / seed: only plain ints go. Everything
-    # else (batches, bad input) is validated first.
-    if (_kernel_ready(T) and T.ndim == 2 and (q0 is None or _kernel_ready(q0) and q0.ndim == 1)
+    # The fast path takes what the kernel's signature takes: a call numba refuses costs ~100 us (its TypeError
+    # explains every signature). T and q0 are now kernel-ready float64 arrays or left for the validation (their
+    # dtype says which); the kernel checks shapes, finiteness and the rigid transform itself. numba would
+    # silently truncate a float max_iter / restarts / seed: only plain ints go. Everything else (batches, bad
+    # input) is validated first.
+    if (type(T) is np.ndarray and T.dtype == _F64 and T.ndim == 2
+            and (q0 is None or type(q0) is np.ndarray and q0.dtype == _F64 and q0.ndim == 1)
             and type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int)
             and 0 < max_iter <= _budget.CAPS["iterations"] and 0 <= restarts <= _budget.CAPS["restarts"]
             and (warm_start is False or warm_start is True)):
@@ -193,6 +195,9 @@ def _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, 
         solver = K.solve_path if warm_start else K.solve_batch
         solver(robot._kin, Ts, Q0, lim, w, tol_p, tol_r, max_iter, restarts, seed, out)
     return _batch(robot, s, out, w, mask_text, Ts, max_iter)
+
+
+_F64 = np.dtype(np.float64)
 
 
 def _kernel_ready(x) -> bool:
@@ -243,7 +248,7 @@ def _single(robot, s, out, w, mask_text, T, max_iter) -> IKSolution:
     status = int(out[n + STATUS])
     residual = out[n + POS_ERR:n + ROT_ERR + 1]
     if status == CONVERGED:
-        return IKSolution(out[:n], True, residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]), "converged", 0, mask_text)
+        return IKSolution.converged(out[:n], residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]), mask_text)
     return IKSolution(out[:n], False, residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]),
                       _reason(robot, s, status, out[:n], residual, max_iter, w, T), status, mask_text)
 

@@ -56,6 +56,18 @@ class IKSolution:
     mask: str
     secondary: object = None
 
+    @classmethod
+    def converged(cls, q, residual, iterations: int, restarts: int, mask: str) -> "IKSolution":
+        """A single converged solution, built without the frozen dataclass's field-by-field ``__init__``.
+
+        The same object as ``IKSolution(q, True, residual, iterations, restarts, "converged", 0, mask)``,
+        at a third of the cost (a solve from Python takes a few microseconds in all).
+        """
+        sol = object.__new__(cls)
+        sol.__dict__.update(q=q, success=True, residual=residual, iterations=iterations, restarts=restarts,
+                            reason="converged", status=CONVERGED, mask=mask, secondary=None)
+        return sol
+
     @property
     def position_error(self):
         """Position error of ``fk(q)``, m."""
