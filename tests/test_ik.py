@@ -274,6 +274,16 @@ def test_near_the_solution_convergence_is_quadratic(rng):
             assert sol.success and sol.iterations <= 5, (name, q, sol)
 
 
+def test_a_converged_run_is_returned_over_a_lower_error_one():
+    """With a loose tolerance, the run that converged is returned even if an earlier one had a lower E."""
+    panda = kd.load("panda")
+    q = np.random.default_rng(1).uniform(*panda.qlim, size=(351, 7))[350]   # the case bench_ik.py found
+    sol = panda.ik(panda.fk(q), tol=1.4e-3)
+    assert sol.restarts > 0 and sol.success and sol.reason == "converged"
+    p, r = pose_error(panda, sol.q, panda.fk(q), sol.mask)
+    assert p[0] <= 1.4e-3 and r[0] <= 1.4e-3
+
+
 def test_every_call_form_gives_the_same_solution():
     """q0 as a name or numbers, T as lists, read-only, Fortran-ordered or integer: the same bits as arrays."""
     panda = kd.load("panda")

@@ -137,6 +137,8 @@ def solve_one(kin, tt, to, q0, qo, lim, w, tol_p, tol_r, max_iter, restarts, see
         p, r = masked_norms(e, w)
         if p * p <= tol_p2 and r * r <= tol_r2:
             status = CONVERGED
+            for i in range(n):     # the q that converged, even if an earlier run came lower in E
+                best[i] = q[i]     # (with a loose tol: smaller in one component, larger in the other)
             break
         run_status = MAX_ITER
         lam = -1.0
@@ -240,6 +242,8 @@ def solve_one(kin, tt, to, q0, qo, lim, w, tol_p, tol_r, max_iter, restarts, see
             best_status = run_status
         if run_status == CONVERGED:
             status = CONVERGED
+            for i in range(n):
+                best[i] = q[i]
             break
         status = best_status
     for i in range(n):
