@@ -25,7 +25,10 @@ kinedyn is timed in the call forms users write: q0 as an array, as the
 name "ready", and T as nested lists. A profile follows the table:
 iterations per solve (distribution), restarts, the first run's success,
 time per iteration and the Python cost of a call (a target already met at
-q0: no iteration, one fk), beside ik_LM's iterations and searches.
+q0: no iteration, one fk), beside ik_LM's iterations and searches. Last,
+a path (``--path-poses`` poses along a joint-space line from ``ready``),
+each pose solved from the previous solution: one warm-started batch call,
+one call per pose, and ik_LM the same way.
 """
 
 from __future__ import annotations
@@ -113,6 +116,43 @@ def run_rtb(ets, T, q0, tol):
             np.mean([s.iterations for s in sols]), dt / len(T), sols)
 
 
+def run_path(robot, ets, n_poses=1000):
+    """A path: poses along a joint-space line, each solved from the previous solution (warm start)."""
+    a = np.array(robot.configs["ready"])
+    Qp = np.linspace(a, a + np.array([0.8, -0.4, 0.6, 0.5, -0.7, 0.4, 0.9]), n_poses)
+    T = robot.fk(Qp)
+    rows = []
+    robot.ik(T[:2], q0=Qp[0], warm_start=True)
+    t = time.perf_counter()
+    sol = robot.ik(T, q0=Qp[0], warm_start=True)
+    rows.append(("kinedyn ik(path, warm_start=True), one call", sol.success, sol.q, sol.iterations.mean(),
+                 (time.perf_counter() - t) / len(T)))
+    best = np.inf
+    for _ in range(2):
+        t = time.perf_counter()
+        q, Q, ok, its = Qp[0], [], [], []
+        for Tj in T:
+            s = robot.ik(Tj, q0=q)
+            q = s.q if s.success else Qp[0]
+            Q.append(s.q), ok.append(s.success), its.append(s.iterations)
+        best = min(best, time.perf_counter() - t)
+    rows.append(("kinedyn ik, one pose per call, q0 = previous", np.array(ok), np.array(Q), np.mean(its),
+                 best / len(T)))
+    if ets is not None:
+        best = np.inf
+        for _ in range(2):
+            t = time.perf_counter()
+            q, Q, ok, its = Qp[0].copy(), [], [], []
+            for Tj in T:
+                s = ets.ik_LM(Tj, q0=q, tol=5e-19)
+                q = s.q.copy() if s.success else Qp[0].copy()
+                Q.append(s.q), ok.append(s.success), its.append(s.iterations)
+            best = min(best, time.perf_counter() - t)
+        rows.append(("RTB ik_LM (tol 5e-19), q0 = previous", np.array(ok), np.array(Q), np.mean(its),
+                     best / len(T)))
+    return T, rows
+
+
 def run_pinocchio(robot, T, q0, it_max=1000, damp=1e-6, dt=0.1):
     """Pinocchio's documented CLIK: v = -J^T (J J^T + damp I)^-1 err, q <- integrate(q, v dt)."""
     import pinocchio as pin
@@ -148,6 +188,7 @@ def main():
     parser.add_argument("--poses", type=int, default=10000)
     parser.add_argument("--pinocchio-poses", type=int, default=300)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--path-poses", type=int, default=1000)
     args = parser.parse_args()
 
     robot = kd.load("panda")
@@ -202,6 +243,21 @@ def main():
           " '/ ik_LM default': over ik_LM's with its defaults (1.4 mm). Targets: '/ ik_LM 1e-9' at most 0.5,"
           " verified success at least ik_LM's.\n")
     profile(robot, T, q0, sols, t_one, rtb_sols)
+
+    ets = None
+    try:
+        import roboticstoolbox as rtb
+
+        ets = rtb.models.Panda().ets(end="panda_link8")
+    except ImportError:
+        pass
+    Tp, path_rows = run_path(robot, ets, args.path_poses)
+    t_ref = path_rows[-1][-1] if ets is not None else None
+    body = [[name, f"{np.mean(ok):.4f}", f"{verified(robot, Q, Tp).mean():.4f}", f"{its:.1f}", f"{t * 1e6:.1f}",
+             f"{t / t_ref:.2f}" if t_ref else "-"] for name, ok, Q, its, t in path_rows]
+    print(f"\npanda, a path of {len(Tp)} poses (a joint-space line from ready), each from the previous solution\n")
+    print(table(body, ["solver", "success (own)", "success (verified)", "mean iterations", "us per pose",
+                       "/ ik_LM 1e-9"]))
 
 
 if __name__ == "__main__":
