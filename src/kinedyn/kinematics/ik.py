@@ -142,9 +142,9 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
         raise ArgumentError(f"joint_limits: expected True or False, got {joint_limits!r}")
     if type(q0) is str:
         q0 = s.named_q0(robot, q0)
-    elif q0 is not None and not _kernel_ready(q0):
+    elif q0 is not None and not (type(q0) is np.ndarray and q0.dtype == _F64 and q0.flags.carray):
         q0 = _as_float(q0)
-    if not _kernel_ready(T):
+    if not (type(T) is np.ndarray and T.dtype == _F64 and T.flags.carray):
         T = _as_float(T)
     status = -1
     # The fast path takes what the kernel's signature takes: a call numba refuses costs ~100 us (its TypeError
@@ -197,12 +197,7 @@ def _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, 
     return _batch(robot, s, out, w, mask_text, Ts, max_iter)
 
 
-_F64 = np.dtype(np.float64)
-
-
-def _kernel_ready(x) -> bool:
-    """Whether ``x`` is what the kernel's signature takes: a C-contiguous, writable float64 array."""
-    return type(x) is np.ndarray and x.dtype == np.float64 and x.flags.c_contiguous and x.flags.writeable
+_F64 = np.dtype(np.float64)   # the kernel takes C-contiguous, writable, aligned float64 arrays (flags.carray)
 
 
 def _as_float(x):
@@ -245,11 +240,12 @@ def _reason(robot, s, status, q, residual, max_iter, w, T) -> str:
 
 def _single(robot, s, out, w, mask_text, T, max_iter) -> IKSolution:
     n = robot.n
-    status = int(out[n + STATUS])
+    info = out[n:].tolist()
+    status, iterations, restarts = int(info[STATUS]), int(info[ITERATIONS]), int(info[RESTARTS])
     residual = out[n + POS_ERR:n + ROT_ERR + 1]
     if status == CONVERGED:
-        return IKSolution.converged(out[:n], residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]), mask_text)
-    return IKSolution(out[:n], False, residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]),
+        return IKSolution.converged(out[:n], residual, iterations, restarts, mask_text)
+    return IKSolution(out[:n], False, residual, iterations, restarts,
                       _reason(robot, s, status, out[:n], residual, max_iter, w, T), status, mask_text)
 
 

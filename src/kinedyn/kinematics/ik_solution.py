@@ -64,8 +64,9 @@ class IKSolution:
         at a third of the cost (a solve from Python takes a few microseconds in all).
         """
         sol = object.__new__(cls)
-        sol.__dict__.update(q=q, success=True, residual=residual, iterations=iterations, restarts=restarts,
-                            reason="converged", status=CONVERGED, mask=mask, secondary=None)
+        d = sol.__dict__
+        d["q"], d["success"], d["residual"], d["iterations"], d["restarts"] = q, True, residual, iterations, restarts
+        d["reason"], d["status"], d["mask"], d["secondary"] = "converged", CONVERGED, mask, None
         return sol
 
     @property
