@@ -123,10 +123,13 @@ def run_path(robot, ets, n_poses=1000):
     T = robot.fk(Qp)
     rows = []
     robot.ik(T[:2], q0=Qp[0], warm_start=True)
-    t = time.perf_counter()
-    sol = robot.ik(T, q0=Qp[0], warm_start=True)
+    best, sol = np.inf, None
+    for _ in range(3):
+        t = time.perf_counter()
+        sol = robot.ik(T, q0=Qp[0], warm_start=True)
+        best = min(best, time.perf_counter() - t)
     rows.append(("kinedyn ik(path, warm_start=True), one call", sol.success, sol.q, sol.iterations.mean(),
-                 (time.perf_counter() - t) / len(T)))
+                 best / len(T)))
     best = np.inf
     for _ in range(2):
         t = time.perf_counter()
