@@ -157,7 +157,7 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
             and type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int)
             and 0 < max_iter <= _budget.CAPS["iterations"] and 0 <= restarts <= _budget.CAPS["restarts"]
             and (warm_start is False or warm_start is True)):
-        out = np.empty(robot.n + INFO)
+        out = np.empty(s.width)
         try:
             status = K.solve(robot._kin, T, s.q0 if q0 is None else q0, lim, w, tol_p, tol_r, max_iter, restarts,
                              0 if seed is None else seed, out)
@@ -239,7 +239,7 @@ def _reason(robot, s, status, q, residual, max_iter, w, T) -> str:
 
 
 def _single(robot, s, out, w, mask_text, T, max_iter) -> IKSolution:
-    n = robot.n
+    n = s.n
     info = out[n:].tolist()
     status, iterations, restarts = int(info[STATUS]), int(info[ITERATIONS]), int(info[RESTARTS])
     residual = out[n + POS_ERR:n + ROT_ERR + 1]

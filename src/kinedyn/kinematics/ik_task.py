@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._kernels.abi import INFO
 from .._validate import as_array, as_float_array, as_q
 from ..errors import ArgumentError
 from .fk import fk_all
@@ -24,7 +25,8 @@ _NAMED_MASKS = {"all": "xyz wxyz", "pose": "xyz wxyz", "full": "xyz wxyz", "posi
 class _Setup:
     """What the solver needs of a robot, computed once: limit arrays, default q0 and mask, reach."""
 
-    __slots__ = ("lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks", "named")
+    __slots__ = ("n", "width", "lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks",
+                 "named")
 
     def named_q0(self, robot, name: str) -> np.ndarray:
         """The configuration ``name`` as the kernel's ``q0`` (a private copy, kept), or the ArgumentError."""
@@ -55,6 +57,8 @@ def setup(robot) -> _Setup:
 
 def _build_setup(robot) -> _Setup:
     s = _Setup()
+    s.n = robot.n
+    s.width = robot.n + INFO       # the kernel's output row
     s.lim = _limit_rows(robot, True)
     s.lim_free = _limit_rows(robot, False)
     s.q0 = _default_q0(robot)
