@@ -26,9 +26,10 @@ A run starts with the damping ``lambda_0 = min(LAMBDA0, E_0)`` (relative
 to the largest diagonal entry of ``J^T W J``; ``E_0`` is the error at the
 start), and the damping is held to the order of the error, ``lambda <=
 TAIL lambda_0 E / E_0``: near the solution the iteration becomes
-Gauss-Newton and converges quadratically, as with the damping ``lambda = ||e||^2`` of N. Yamashita and M. Fukushima, "On the
-rate of convergence of the Levenberg-Marquardt method", Computing Suppl.
-15, 2001, pp. 239-249, or Sugihara's ``lambda = E + w_n`` (T. Sugihara,
+Gauss-Newton and converges quadratically, as with the damping
+``lambda = ||e||^2`` of N. Yamashita and M. Fukushima, "On the rate of
+convergence of the Levenberg-Marquardt method", Computing Suppl. 15,
+2001, pp. 239-249, or Sugihara's ``lambda = E + w_n`` (T. Sugihara,
 "Solvability-unconcerned inverse kinematics by the Levenberg-Marquardt
 method", IEEE Trans. Robotics 27(5), 2011).
 
