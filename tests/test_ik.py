@@ -261,6 +261,59 @@ def test_bad_input_is_named():
             puma.ik(*args, **kwargs)
 
 
+def test_near_the_solution_convergence_is_quadratic(rng):
+    """From 1e-2 rad of a regular solution, Gauss-Newton's quadratic rate (1e-2, 1e-4, 1e-8, 1e-16) takes <= 5 steps."""
+    for name in ("panda", "puma560", "ur5"):
+        robot = kd.load(name)
+        lo, hi = robot.qlim
+        Q = rng.uniform(np.maximum(lo, -3.0) + 0.3, np.minimum(hi, 3.0) - 0.3, size=(20, robot.n))
+        for q in Q:
+            if robot.condition(q) > 1e3:                     # the quadratic rate needs a regular solution
+                continue
+            sol = robot.ik(robot.fk(q + rng.uniform(-1e-2, 1e-2, size=robot.n)), q0=q, restarts=0)
+            assert sol.success and sol.iterations <= 5, (name, q, sol)
+
+
+def test_a_converged_run_is_returned_over_a_lower_error_one():
+    """With a loose tolerance, the run that converged is returned even if an earlier one had a lower E."""
+    panda = kd.load("panda")
+    q = np.random.default_rng(1).uniform(*panda.qlim, size=(351, 7))[350]   # the case bench_ik.py found
+    sol = panda.ik(panda.fk(q), tol=1.4e-3)
+    assert sol.restarts > 0 and sol.success and sol.reason == "converged"
+    p, r = pose_error(panda, sol.q, panda.fk(q), sol.mask)
+    assert p[0] <= 1.4e-3 and r[0] <= 1.4e-3
+
+
+def test_every_call_form_gives_the_same_solution():
+    """q0 as a name or numbers, T as lists, read-only, Fortran-ordered or integer: the same bits as arrays."""
+    panda = kd.load("panda")
+    T = panda.fk([0.3, -0.5, 0.2, -2.0, 0.1, 1.8, 0.7])
+    ref = panda.ik(T, q0=np.array(panda.configs["ready"]))
+    built = kd.kinematics.IKSolution(ref.q, True, ref.residual, ref.iterations, ref.restarts, "converged", 0, ref.mask)
+    assert ref.success and repr(ref) == repr(built) and ref.to_dict().keys() == built.to_dict().keys()
+    assert all(np.array_equal(v, built.to_dict()[k]) for k, v in ref.to_dict().items())
+    frozen = T.copy()
+    frozen.flags.writeable = False
+    forms = [dict(T=T, q0="ready"), dict(T=T.tolist(), q0=list(panda.configs["ready"])), dict(T=frozen),
+             dict(T=np.asfortranarray(T)), dict(T=tuple(map(tuple, T)), q0=tuple(panda.configs["ready"]))]
+    for form in forms:
+        sol = panda.ik(**form)
+        assert np.array_equal(sol.q, ref.q) and sol.iterations == ref.iterations and sol.reason == ref.reason
+    arm = kd.load("planar2r")
+    whole = np.array([[0, -1, 0, 1], [1, 0, 0, 1], [0, 0, 1, 0], [0, 0, 0, 1]])   # integers: the elbow at 90 deg
+    a, b = arm.ik(whole, q0=[0.3, 0.2]), arm.ik(whole.astype(float), q0=np.array([0.3, 0.2]))
+    assert a.success and np.array_equal(a.q, b.q) and a.iterations == b.iterations
+    with pytest.raises(errors.ArgumentError, match="q0: .*no configuration 'redy'.*did you mean 'ready'"):
+        panda.ik(T, q0="redy")
+    with pytest.raises(errors.ArgumentError, match="T"):
+        panda.ik([[1, 2], ["a", None]])
+    for bad in (T > 0.5, T.astype(complex)):                   # refused, never converted
+        with pytest.raises(errors.ArgumentError, match="T: expected an array of numbers"):
+            panda.ik(bad)
+    with pytest.raises(errors.ArgumentError, match="q0: expected an array of numbers"):
+        panda.ik(T, q0=np.ones(7, dtype=bool))
+
+
 def test_empty_batch_and_result_objects():
     """An empty batch gives empty arrays; results print and serialise."""
     from kinedyn.cli.common import jsonable

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import as_array, as_float_array
+from .._kernels.abi import INFO
+from .._validate import as_array, as_float_array, as_q
 from ..errors import ArgumentError
 from ..model.joint import ANGULAR
 from .fk import fk_all
@@ -25,7 +26,17 @@ _NAMED_MASKS = {"all": "xyz wxyz", "pose": "xyz wxyz", "full": "xyz wxyz", "posi
 class _Setup:
     """What the solver needs of a robot, computed once: limit arrays, default q0 and mask, reach."""
 
-    __slots__ = ("lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks")
+    __slots__ = ("n", "width", "lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks",
+                 "named")
+
+    def named_q0(self, robot, name: str) -> np.ndarray:
+        """The configuration ``name`` as the kernel's ``q0`` (a private copy, kept), or the ArgumentError."""
+        q = self.named.get(name)
+        if q is None:
+            q = as_q(robot, name, "q0")[0][0]      # the error names q0 and lists the configurations
+            if len(self.named) < 64:
+                self.named[name] = q
+        return q
 
     def task_of(self, weights: np.ndarray, key) -> np.ndarray:
         """The kernel's ``task`` array: the weights, then the reach centre and radius."""
@@ -47,11 +58,14 @@ def setup(robot) -> _Setup:
 
 def _build_setup(robot) -> _Setup:
     s = _Setup()
+    s.n = robot.n
+    s.width = robot.n + INFO       # the kernel's output row
     s.lim = _limit_rows(robot, True)
     s.lim_free = _limit_rows(robot, False)
     s.q0 = _default_q0(robot)
     s.centre, s.reach = reach_bound(robot)
     s.tasks = {}
+    s.named = {}
     weights, s.mask, s.mask_problem = _default_mask(robot)
     s.task = None if weights is None else s.task_of(weights, None)
     return s
