@@ -15,12 +15,14 @@ from kinedyn._kernels.pose_ops import read_pose  # noqa: E402
 
 
 def _mixed_chain(rng):
-    """Revolute and prismatic joints with arbitrary axes and placements (and z-axis ones: the fast path)."""
+    """Revolute, prismatic and helical joints with arbitrary axes and placements (and z-axis ones: the fast path)."""
     joints, links = [], []
     for i, (kind, axis) in enumerate([("R", [0, 0, 1]), ("P", rng.normal(size=3)), ("R", rng.normal(size=3)),
-                                      ("P", [0, 0, 1]), ("R", rng.normal(size=3))]):
+                                      ("P", [0, 0, 1]), ("R", rng.normal(size=3)), ("H", rng.normal(size=3)),
+                                      ("H", [0, 0, 1])]):
         origin = spatial.transform(Rotation.from_rotvec(rng.normal(size=3)).as_matrix(), rng.uniform(-0.3, 0.3, 3))
-        joints.append(Joint(f"j{i + 1}", kind, origin=origin, axis=axis, offset=rng.uniform(-0.5, 0.5)))
+        joints.append(Joint(f"j{i + 1}", kind, origin=origin, axis=axis, offset=rng.uniform(-0.5, 0.5),
+                            pitch=rng.uniform(0.01, 0.2) if kind == "H" else 0.0))
         links.append(Link(f"l{i + 1}", mass=1.0, com=[0.0, 0.0, 0.1], inertia=0.01 * np.eye(3)))
     return kd.Robot(joints, links, name="mixed")
 
@@ -56,7 +58,8 @@ def test_column_is_the_subspace_moved_to_the_point(rng):
     for i, j in enumerate(robot.joints):                                  # closed forms, per type
         F = frames[i] @ j.origin                                          # joint i's frame at q_i = 0
         z, o = F[:3, :3] @ j.axis, F[:3, 3]
-        expected = np.r_[z, np.cross(o, z)] if j.type == "R" else np.r_[0, 0, 0, z]
+        expected = {"R": np.r_[z, np.cross(o, z)], "P": np.r_[0, 0, 0, z],
+                    "H": np.r_[z, np.cross(o, z) + j.pitch * z]}[j.type]
         np.testing.assert_allclose(S[i], expected, rtol=0, atol=1e-13)
 
 
@@ -64,7 +67,7 @@ def test_an_unknown_type_code_is_never_another_type():
     """A type code the joint model does not know makes every kernel report a non-finite result, not a value."""
     robot = kd.load("ur5")
     bad = robot._kd.copy()
-    bad[2, abi.TYPE] = 7.0                                             # neither REVOLUTE nor PRISMATIC
+    bad[2, abi.TYPE] = 7.0                                             # neither REVOLUTE, PRISMATIC nor HELICAL
     K, D = load("kinematics"), load("dynamics")
     q = np.full(6, 0.3)
     assert K.fk(robot._kin, q, 7, np.empty((4, 4))) == abi.OK

@@ -23,9 +23,13 @@ type        motion(th)                  S (angular; linear)  column at p (v; w)
 ==========  ==========================  ==================  ====================
 REVOLUTE    rotation th about z         z; o x z            z x (p - o); z
 PRISMATIC   translation th along z      0; z                z; 0
+HELICAL     rotation th about z and     z; o x z + h z      z x (p - o) + h z; z
+            translation h th along it
 ==========  ==========================  ==================  ====================
 
-with ``z`` the world axis and ``o`` the origin of the joint frame. The
+with ``z`` the world axis, ``o`` the origin of the joint frame and ``h`` a
+helical joint's pitch (m/rad, ``kin[i, PITCH]``; the rotation and the
+translation commute, the axis being fixed by both). The
 kernels branch on ``kin[i, TYPE]`` here and nowhere else, each type
 explicitly: an unknown code (Python compiles none, see
 :func:`kinedyn.model.model.compile_kinematics`) gives NaN, which every entry
@@ -40,17 +44,13 @@ from numba import njit
 
 from ._cache import install as _install_cache
 from ._compile import kernel
-from .abi import AXIS, AXIS_Z, FLAGS, FRAME, FRAME_IDENTITY, OFFSET, ORIGIN, ORIGIN_IDENTITY, PRISMATIC, REVOLUTE, TYPE
+from .abi import (AXIS, AXIS_Z, FLAGS, FRAME, FRAME_IDENTITY, HELICAL, OFFSET, ORIGIN, ORIGIN_IDENTITY, PITCH, PRISMATIC,
+                  REVOLUTE, TYPE)
 from .pose_ops import FASTMATH, KIN_RO, compose_fast, compose_inline, sincos
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
 NAN = np.nan
-
-# HELICAL (abi.HELICAL, pitch h = kin[i, abi.PITCH] in m/rad) goes in the three marked places below:
-#   motion(th): rotation th about z and translation h th along it;  S = (z, o x z + h z);
-#   column at p: (z x (p - o) + h z; z).
-
 
 @njit(cache=True, inline="always")
 def joint_axis(kin, i, J):
@@ -126,7 +126,9 @@ def joint_motion(J, kin, i, qi):
         return rotate_about(J, ax, ay, az, s, c)
     if t == PRISMATIC:
         return translate_along(J, ax, ay, az, th)
-    # HELICAL: translate_along(rotate_about(J, ax, ay, az, s, c), ax, ay, az, h * th) (the axis is fixed by both)
+    if t == HELICAL:
+        s, c = sincos(th)
+        return translate_along(rotate_about(J, ax, ay, az, s, c), ax, ay, az, kin[i, PITCH] * th)
     return (NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN)
 
 
@@ -178,7 +180,10 @@ def subspace(kin, i, J):
         return zx, zy, zz, py * zz - pz * zy, pz * zx - px * zz, px * zy - py * zx
     if t == PRISMATIC:
         return 0.0, 0.0, 0.0, zx, zy, zz
-    # HELICAL: (z, o x z + h z)
+    if t == HELICAL:
+        px, py, pz = J[9], J[10], J[11]
+        h = kin[i, PITCH]
+        return zx, zy, zz, py * zz - pz * zy + h * zx, pz * zx - px * zz + h * zy, px * zy - py * zx + h * zz
     return NAN, NAN, NAN, NAN, NAN, NAN
 
 
@@ -191,5 +196,8 @@ def point_column(kin, i, zx, zy, zz, ox, oy, oz, px, py, pz):
         return zy * dz - zz * dy, zz * dx - zx * dz, zx * dy - zy * dx, zx, zy, zz
     if t == PRISMATIC:
         return zx, zy, zz, 0.0, 0.0, 0.0
-    # HELICAL: (z x (p - o) + h z; z)
+    if t == HELICAL:
+        dx, dy, dz = px - ox, py - oy, pz - oz
+        h = kin[i, PITCH]
+        return (zy * dz - zz * dy + h * zx, zz * dx - zx * dz + h * zy, zx * dy - zy * dx + h * zz, zx, zy, zz)
     return NAN, NAN, NAN, NAN, NAN, NAN

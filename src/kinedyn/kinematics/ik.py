@@ -140,19 +140,31 @@ def ik(robot, T, q0=None, mask=None, tol=DEFAULT_TOL, max_iter=DEFAULT_MAX_ITER,
     lim = s.lim if joint_limits is True else s.lim_free if joint_limits is False else None
     if lim is None:
         raise ArgumentError(f"joint_limits: expected True or False, got {joint_limits!r}")
-    out = np.empty(robot.n + INFO)
+    if type(q0) is str:
+        q0 = s.named_q0(robot, q0)
+    elif q0 is not None and not (type(q0) is np.ndarray and q0.dtype == _F64 and q0.flags.carray):
+        q0 = _as_float(q0)
+    if not (type(T) is np.ndarray and T.dtype == _F64 and T.flags.carray):
+        T = _as_float(T)
     status = -1
-    # numba would silently truncate a float max_iter / restarts / seed: only plain ints take the fast path
-    if type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int) \
-            and max_iter <= _budget.CAPS["iterations"] and restarts <= _budget.CAPS["restarts"] \
-            and (warm_start is False or warm_start is True):
+    # The fast path takes what the kernel's signature takes: a call numba refuses costs ~100 us (its TypeError
+    # explains every signature). T and q0 are now kernel-ready float64 arrays or left for the validation (their
+    # dtype says which); the kernel checks shapes, finiteness and the rigid transform itself. numba would
+    # silently truncate a float max_iter / restarts / seed: only plain ints go. Everything else (batches, bad
+    # input) is validated first.
+    if (type(T) is np.ndarray and T.dtype == _F64 and T.ndim == 2
+            and (q0 is None or type(q0) is np.ndarray and q0.dtype == _F64 and q0.ndim == 1)
+            and type(max_iter) is int and type(restarts) is int and (seed is None or type(seed) is int)
+            and 0 < max_iter <= _budget.CAPS["iterations"] and 0 <= restarts <= _budget.CAPS["restarts"]
+            and (warm_start is False or warm_start is True)):
+        out = np.empty(s.width)
         try:
             status = K.solve(robot._kin, T, s.q0 if q0 is None else q0, lim, w, tol_p, tol_r, max_iter, restarts,
                              0 if seed is None else seed, out)
-        except (TypeError, OverflowError):
+        except (TypeError, OverflowError):      # a seed beyond int64; TypeError: a case not foreseen above
             pass
-    if status == 0:
-        return _single(robot, s, out, w, mask_text, T, max_iter)
+        if status == 0:
+            return _single(robot, s, out, w, mask_text, T, max_iter)
     return _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, lim, seed, warm_start)
 
 
@@ -185,6 +197,22 @@ def _validated(robot, s, T, q0, w, mask_text, tol_p, tol_r, max_iter, restarts, 
     return _batch(robot, s, out, w, mask_text, Ts, max_iter)
 
 
+_F64 = np.dtype(np.float64)   # the kernel takes C-contiguous, writable, aligned float64 arrays (flags.carray)
+
+
+def _as_float(x):
+    """``x`` (nested lists, ints, a read-only or Fortran-ordered array) as a fresh float64 array; else unchanged.
+
+    Only integers and floats are converted; the rest (booleans, complex, strings, ragged lists) is left to
+    the validation, which refuses it by name.
+    """
+    try:
+        raw = np.asarray(x)
+    except (TypeError, ValueError):
+        return x
+    return np.array(raw, dtype=np.float64, order="C") if raw.dtype.kind in "fiu" else x
+
+
 def _reach_distance(s, w, T) -> float:
     """Distance of the target from the reach centre, over the weighted position components."""
     d = (np.asarray(T, dtype=float)[:3, 3] - s.centre) * (w[:3] > 0)
@@ -211,12 +239,13 @@ def _reason(robot, s, status, q, residual, max_iter, w, T) -> str:
 
 
 def _single(robot, s, out, w, mask_text, T, max_iter) -> IKSolution:
-    n = robot.n
-    status = int(out[n + STATUS])
+    n = s.n
+    info = out[n:].tolist()
+    status, iterations, restarts = int(info[STATUS]), int(info[ITERATIONS]), int(info[RESTARTS])
     residual = out[n + POS_ERR:n + ROT_ERR + 1]
     if status == CONVERGED:
-        return IKSolution(out[:n], True, residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]), "converged", 0, mask_text)
-    return IKSolution(out[:n], False, residual, int(out[n + ITERATIONS]), int(out[n + RESTARTS]),
+        return IKSolution.converged(out[:n], residual, iterations, restarts, mask_text)
+    return IKSolution(out[:n], False, residual, iterations, restarts,
                       _reason(robot, s, status, out[:n], residual, max_iter, w, T), status, mask_text)
 
 

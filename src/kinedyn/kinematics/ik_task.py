@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._validate import as_array, as_float_array
+from .._kernels.abi import INFO
+from .._validate import as_array, as_float_array, as_q
 from ..errors import ArgumentError
+from ..model.joint import ANGULAR
 from .fk import fk_all
 from .jacobian import jacobian
 
@@ -24,7 +26,17 @@ _NAMED_MASKS = {"all": "xyz wxyz", "pose": "xyz wxyz", "full": "xyz wxyz", "posi
 class _Setup:
     """What the solver needs of a robot, computed once: limit arrays, default q0 and mask, reach."""
 
-    __slots__ = ("lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks")
+    __slots__ = ("n", "width", "lim", "lim_free", "q0", "task", "mask", "mask_problem", "centre", "reach", "tasks",
+                 "named")
+
+    def named_q0(self, robot, name: str) -> np.ndarray:
+        """The configuration ``name`` as the kernel's ``q0`` (a private copy, kept), or the ArgumentError."""
+        q = self.named.get(name)
+        if q is None:
+            q = as_q(robot, name, "q0")[0][0]      # the error names q0 and lists the configurations
+            if len(self.named) < 64:
+                self.named[name] = q
+        return q
 
     def task_of(self, weights: np.ndarray, key) -> np.ndarray:
         """The kernel's ``task`` array: the weights, then the reach centre and radius."""
@@ -46,11 +58,14 @@ def setup(robot) -> _Setup:
 
 def _build_setup(robot) -> _Setup:
     s = _Setup()
+    s.n = robot.n
+    s.width = robot.n + INFO       # the kernel's output row
     s.lim = _limit_rows(robot, True)
     s.lim_free = _limit_rows(robot, False)
     s.q0 = _default_q0(robot)
     s.centre, s.reach = reach_bound(robot)
     s.tasks = {}
+    s.named = {}
     weights, s.mask, s.mask_problem = _default_mask(robot)
     s.task = None if weights is None else s.task_of(weights, None)
     return s
@@ -59,10 +74,11 @@ def _build_setup(robot) -> _Setup:
 def _limit_rows(robot, joint_limits: bool) -> np.ndarray:
     """The kernel's ``lim`` array (see :mod:`kinedyn._kernels.ik`)."""
     lo, hi = robot.qlim
-    revolute = np.array([t == "R" for t in robot.joint_types])
+    revolute = np.array([t in ANGULAR for t in robot.joint_types])   # q is an angle (helical too)
     if not joint_limits:
         lo, hi = np.full(robot.n, -np.inf), np.full(robot.n, np.inf)
-    full_turn = revolute & (hi - lo >= 2 * np.pi)
+    # only a revolute joint may wrap by whole turns: a helical joint's turn also moves it along its axis
+    full_turn = np.array([t == "R" for t in robot.joint_types]) & (hi - lo >= 2 * np.pi)
     lim = np.zeros((7, robot.n))
     lim[0] = np.where(full_turn, -np.inf, lo)
     lim[1] = np.where(full_turn, np.inf, hi)
@@ -162,7 +178,8 @@ def reach_bound(robot) -> tuple[np.ndarray, float]:
     ``c`` lies on the axis of joint 1 (the foot of the next joint's
     origin), ``r`` sums the lengths of the chain's segments between joint
     origins: a revolute joint turns its segment without changing its
-    length, a prismatic one stretches it at most to its limits. A target
+    length, a prismatic one stretches it at most to its limits, a helical one
+    does both (turns it and slides it ``pitch * (q + offset)``). A target
     farther than ``r`` from ``c`` is out of reach for certain.
 
     >>> import kinedyn as kd
@@ -178,8 +195,9 @@ def reach_bound(robot) -> tuple[np.ndarray, float]:
         v = (j.frame @ after)[:3, 3]
         if j.type == "R":
             segments.append(np.linalg.norm(v))
-        else:
-            ends = [lo[i] + j.offset, hi[i] + j.offset]
+        else:  # |R v + s a| = |v + s a| for a rotation R about a: the helical slide s = pitch (q + offset)
+            scale = j.pitch if j.type == "H" else 1.0
+            ends = [scale * (lo[i] + j.offset), scale * (hi[i] + j.offset)]
             segments.append(max(np.linalg.norm(v + t * j.axis) for t in ends) if np.isfinite(ends).all()
                             else np.inf)
     first = robot.joints[0]

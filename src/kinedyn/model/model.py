@@ -17,6 +17,7 @@ from .._kernels import abi as L
 from .._rows import ALL_ROWS, parse_rows, row_labels
 from ..errors import ArgumentError, ModelError
 from .joint import Joint, Link, _check_bound, _check_transform, _frozen_array
+from . import limits as _limits
 from .limits import padded_limits
 
 __all__ = ["RobotModel"]
@@ -30,7 +31,7 @@ def _pack_transform(row: np.ndarray, start: int, T: np.ndarray) -> None:
 
 
 def compile_kinematics(joints, base, tool) -> np.ndarray:
-    """Pack joint placements, axes, types, offsets and padded limits into the ``kin`` array."""
+    """Pack joint placements, axes, types, offsets, pitches and padded limits into the ``kin`` array."""
     n = len(joints)
     kin = np.zeros((n + 2, L.KIN_WIDTH))
     for i, j in enumerate(joints):
@@ -41,6 +42,7 @@ def compile_kinematics(joints, base, tool) -> np.ndarray:
                              f" (expected one of {', '.join(L.TYPE_CODES)})")
         kin[i, L.TYPE] = L.TYPE_CODES[j.type]
         kin[i, L.OFFSET] = j.offset
+        kin[i, L.PITCH] = j.pitch
         kin[i, L.QMIN], kin[i, L.QMAX] = padded_limits(*j.qlim)  # the kernels report q outside them (OUTSIDE_LIMITS)
         _pack_transform(kin[i], L.FRAME, j.frame)
         flags = 0
@@ -302,6 +304,14 @@ class RobotModel(Immutable):
         if isinstance(link, (int, np.integer)) and not isinstance(link, bool) and 0 <= link <= self.n:
             return int(link)
         raise ArgumentError(f"link: expected an integer 0..{self.n}, 'tool' or a link name, got {link!r}")
+
+    def _warn_outside_limits(self, q, stacklevel: int = 2) -> bool:
+        """Warn (:class:`~kinedyn.errors.JointLimitWarning`) if ``q`` is outside the joint limits; whether it warned.
+
+        What the dispatch asks when a kernel says ``OUTSIDE_LIMITS`` (the sentence is
+        :func:`kinedyn.model.limits.limit_message`'s); ``stacklevel`` counts from this method's caller.
+        """
+        return _limits.warn_outside_limits(self, q, stacklevel=stacklevel + 1)
 
     def _cached(self, key: str, build):
         """A value derived from this immutable model, built once by ``build(model)`` and kept with it.

@@ -45,12 +45,6 @@ def _unique(name: str, taken: set) -> str:
     return out
 
 
-def _motion(joint, value: float) -> np.ndarray:
-    if joint.type == "R":
-        return spatial.transform(spatial.axis_angle(joint.axis, value))
-    return spatial.transform(translation=np.asarray(joint.axis) * value)
-
-
 def to_string(model: RobotModel) -> str:
     """The URDF text of ``model``: kinematics, limits, inertials and joint-side friction.
 
@@ -63,7 +57,8 @@ def to_string(model: RobotModel) -> str:
     by a fixed joint; a kinedyn ``<link_frame>`` element (ignored by other
     tools) tells :func:`read` to use it as the link frame. Joint offsets are
     folded into the joint origins. Gravity, the named configurations and
-    those link frames go into the ``<kinedyn>`` element. Motor rotor inertia
+    those link frames go into the ``<kinedyn>`` element. A helical joint has no
+    URDF form: a model with one is refused (``ModelError``). Motor rotor inertia
     and gear ratios have no URDF form and are not written (an XML comment in
     the file says so); asymmetric Coulomb friction is written as its mean.
 
@@ -76,6 +71,10 @@ def to_string(model: RobotModel) -> str:
     """
     import xml.etree.ElementTree as ET
 
+    helical = [j.name for j in model.joints if j.type == "H"]
+    if helical:  # URDF's joint types are revolute, continuous, prismatic, fixed, floating and planar
+        raise ModelError(f"{model.name}: joint {helical[0]!r} is helical (a screw joint), which URDF cannot"
+                         " express (no helical joint type); write a robot file (robot.to_yaml) instead")
     link_names, joint_names = set(), {j.name for j in model.joints}
     root_name = _unique("world", {model.base_name, *(k.name for k in model.links)}) \
         if not np.array_equal(model.base, np.eye(4)) else None
@@ -120,7 +119,7 @@ def to_string(model: RobotModel) -> str:
         el = ET.SubElement(robot, "joint", name=j.name, type=kind)
         ET.SubElement(el, "parent", link=frames[i])
         ET.SubElement(el, "child", link=child)
-        _origin(el, j.origin @ _motion(j, j.offset))
+        _origin(el, j.origin @ j.motion(j.offset))
         ET.SubElement(el, "axis", xyz=_vec(j.axis))
         limits = {"effort": _num(j.tau_max if np.isfinite(j.tau_max) else 0.0),
                   "velocity": _num(j.qd_max if np.isfinite(j.qd_max) else 0.0)}
