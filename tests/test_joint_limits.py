@@ -226,3 +226,16 @@ def test_cli_warns_in_the_units_given(capsys):
     assert lines == ["kinedyn: warning: --q: joint 2 (shoulder) = 300 deg is outside its limits [-45, 225] deg"]
     assert main(["fk", "puma560", "--q", "0,1,0,0,0,0"]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def test_a_helical_joint_is_checked_in_radians():
+    """A screw joint's q is its angle: the kernels check it like any joint and the sentence says rad."""
+    from kinedyn.model import Joint, Link
+
+    screw = kd.Robot([Joint("screw", "H", pitch=0.01, qlim=[-1.0, 1.0])], [Link("nut", mass=1.0)], name="screw")
+    for call in (lambda: screw.fk([2.0]), lambda: screw.rnea(np.array([2.0]), np.zeros(1), np.zeros(1))):
+        with pytest.warns(JointLimitWarning, match=r"^q: joint 1 \(screw\) = 2 rad is outside its limits \[-1, 1\] rad$"):
+            call()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        screw.fk([1.0])
