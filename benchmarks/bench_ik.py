@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import argparse
 import time
+import warnings
 
 import numpy as np
 
@@ -48,7 +49,9 @@ def verified(robot, Q, T):
     """Our independent check of returned solutions: errors <= TOL and inside the limits."""
     from scipy.spatial.transform import Rotation
 
-    F = robot.fk(Q)
+    with warnings.catch_warnings():  # a peer without limits (Pinocchio's CLIK) returns q outside: counted below
+        warnings.simplefilter("ignore", kd.errors.JointLimitWarning)
+        F = robot.fk(Q)
     dp = np.linalg.norm(T[:, :3, 3] - F[:, :3, 3], axis=1)
     dr = np.linalg.norm(Rotation.from_matrix(T[:, :3, :3] @ np.transpose(F[:, :3, :3], (0, 2, 1))).as_rotvec(), axis=1)
     lo, hi = robot.qlim
