@@ -145,8 +145,7 @@ def result(what, status, robot, q, out, inputs, singular=None, where="", depth: 
     if status == OK:
         return out
     if status == OUTSIDE_LIMITS:
-        warn_user(robot, q, depth)
-        return out
+        return outside(robot, q, out, depth + 1)   # one frame more: result, then outside
     if status == SINGULAR and singular is not None:
         raise singular(robot, where)
     if status == OVERFLOW:
