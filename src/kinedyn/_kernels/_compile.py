@@ -22,6 +22,8 @@ import threading
 import time
 import types
 
+from . import _inliner
+
 PREFIX = __name__.rsplit(".", 1)[0] + "."
 
 #: Compile units (kernel x explicit signature) of each group, registered as the modules are imported.
@@ -97,6 +99,7 @@ def kernel(signatures=None, **options):
     if isinstance(signatures, str):
         signatures = [signatures]
     _make_typeable()
+    _inliner.install()  # before anything of ours is compiled
 
     def wrap(py_func):
         group = group_of(py_func.__module__)

@@ -3,7 +3,10 @@
 The Python side validates the whole batch first; each returns how many configurations are outside
 their joint limits (computed all the same; see :func:`.kinematics.outside_count`).
 They compile on first call (no explicit signature) and are cached on disk.
-Each chunk works in a scratch array of its own and copies out; see
+Each chunk works in a scratch array of its own and runs a compiled core
+(explicit signature) once for its configurations, as the dynamics twins
+do: inlined into the ``prange`` body, the chain's steps made numba's parfor
+passes take 7 to 13 s per kernel on a first run. See
 :func:`.kinematics.pose` for why configurations are addressed by offset.
 """
 
@@ -12,11 +15,47 @@ from numba import prange
 
 from ._cache import install as _install_cache
 from ._compile import kernel
-from .kinematics import frames_into, jacobian_into, outside_count, pose, split_code
+from .kinematics import Q_RO, frames_into, jacobian_into, outside_count, pose, split_code, write_pose
+from .pose_ops import KIN_RO
 
 _install_cache()  # before any @njit(cache=True): see _cache
 
 CHUNK = 64
+
+
+@kernel(f"void({KIN_RO}, {Q_RO}, int64, int64, int64, float64[:, :, ::1])", cache=True)
+def fk_core(kin, q, j0, j1, k, out):
+    """Poses of link ``k`` of the configurations ``j0 <= j < j1`` of the flat ``q`` into ``out[j]``."""
+    n = kin.shape[0] - 2
+    for j in range(j0, j1):
+        write_pose(pose(kin, q, j * n, k), out, j)
+
+
+@kernel(f"void({KIN_RO}, {Q_RO}, int64, int64, float64[:, :, ::1], float64[:, :, :, ::1])", cache=True)
+def fk_all_core(kin, q, j0, j1, scratch, out):
+    """Frames 0..n of the configurations ``j0 <= j < j1`` into ``out[j]``, through ``scratch`` (n + 1, 4, 4)."""
+    n = kin.shape[0] - 2
+    for j in range(j0, j1):
+        frames_into(kin, q, j * n, scratch)
+        for f in range(n + 1):
+            for r in range(4):
+                for s in range(4):
+                    out[j, f, r, s] = scratch[f, r, s]
+
+
+@kernel(f"void({KIN_RO}, {Q_RO}, int64, int64, int64, float64[::1], float64[:, ::1], float64[:, :, ::1])",
+        cache=True)
+def jacobian_core(kin, q, j0, j1, code, point, scratch, out):
+    """Jacobians of a point of link ``k`` of the configurations ``j0 <= j < j1`` into ``out[j]``, through
+    ``scratch`` (6, m)."""
+    n = kin.shape[0] - 2
+    m = out.shape[2]
+    k, local = split_code(code)
+    for j in range(j0, j1):
+        jacobian_into(kin, q, j * n, k, local, point[0], point[1], point[2], scratch)
+        for r in range(6):
+            for i in range(m):
+                out[j, r, i] = scratch[r, i]
 
 
 @kernel(cache=True, parallel=True)
@@ -26,13 +65,7 @@ def fk(kin, Q, k, out):
     q = Q.reshape(N * n)
     outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
-        for j in range(c * CHUNK, min(N, (c + 1) * CHUNK)):
-            T = pose(kin, q, j * n, k)
-            for r in range(3):
-                out[j, r, 0], out[j, r, 1], out[j, r, 2] = T[3 * r], T[3 * r + 1], T[3 * r + 2]
-                out[j, r, 3] = T[9 + r]
-                out[j, 3, r] = 0.0
-            out[j, 3, 3] = 1.0
+        fk_core(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK), k, out)
         outside += outside_count(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK))
     return outside
 
@@ -44,13 +77,7 @@ def fk_all(kin, Q, out):
     q = Q.reshape(N * n)
     outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
-        scratch = np.empty((n + 1, 4, 4))
-        for j in range(c * CHUNK, min(N, (c + 1) * CHUNK)):
-            frames_into(kin, q, j * n, scratch)
-            for f in range(n + 1):
-                for r in range(4):
-                    for s in range(4):
-                        out[j, f, r, s] = scratch[f, r, s]
+        fk_all_core(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK), np.empty((n + 1, 4, 4)), out)
         outside += outside_count(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK))
     return outside
 
@@ -59,16 +86,9 @@ def fk_all(kin, Q, out):
 def jacobian(kin, Q, code, point, out):
     """Geometric Jacobians of a point of link ``k`` for every row of ``Q`` into ``out`` (N, 6, m)."""
     N, n = Q.shape
-    m = out.shape[2]
     q = Q.reshape(N * n)
-    k, local = split_code(code)
     outside = 0
     for c in prange((N + CHUNK - 1) // CHUNK):
-        scratch = np.empty((6, m))
-        for j in range(c * CHUNK, min(N, (c + 1) * CHUNK)):
-            jacobian_into(kin, q, j * n, k, local, point[0], point[1], point[2], scratch)
-            for r in range(6):
-                for i in range(m):
-                    out[j, r, i] = scratch[r, i]
+        jacobian_core(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK), code, point, np.empty((6, out.shape[2])), out)
         outside += outside_count(kin, q, c * CHUNK, min(N, (c + 1) * CHUNK))
     return outside
