@@ -4,8 +4,9 @@ The kernels inline their helpers at numba's IR level (``inline="always"``:
 a 12-tuple pose step inlined in a loop is what makes an entry point as fast
 as one hand-written function). numba's inliner (``numba.core.
 inline_closurecall.InlineWorker``, 0.58 to 0.68 at least) spends most of a
-first compile on two things, measured on ``kinedyn fk`` + ``rnea`` of the
-Puma 560 with an empty cache (5.1 + 8.1 s; LLVM took 0.7 s of it):
+first compile on two things, measured on a first ``fk`` + ``rnea`` of the
+Puma 560 with an empty cache (4.9-5.5 + 8.1-8.4 CPU s over three runs; LLVM
+took about 0.7 s of it):
 
 * **copying the callee.** ``inline_ir`` deep-copies the callee's IR block by
   block, each with a fresh memo, so each block drags a copy of the whole
@@ -19,8 +20,9 @@ Puma 560 with an empty cache (5.1 + 8.1 s; LLVM took 0.7 s of it):
   :func:`install` keeps the result per helper of ``kinedyn._kernels``; the
   inliner copies it before it changes anything (its first statement).
 
-With both, the same two first compiles take 2.8 + 4.0 s and give the same
-machine code (the results are bit-identical; ``tests/test_inliner.py``).
+With both, the same two first compiles take 3.3-3.6 + 4.8-5.3 CPU s and
+give the same results, bit for bit (``tests/test_inliner.py``; every kernel
+test compiles through it).
 Like :mod:`._cache`, this changes numba's behaviour only if its internals
 are exactly what is expected (the source lines replaced are checked); else
 nothing is installed and numba compiles as it always did, only slower.
