@@ -7,6 +7,7 @@ from numba import njit
 from numba.core.inline_closurecall import InlineWorker
 
 from kinedyn._kernels import _inliner
+from kinedyn._kernels.spatial_ops import add6
 
 
 @njit(inline="always")
@@ -95,16 +96,26 @@ def test_inlined_code_computes_what_python_does(rng):
     np.testing.assert_array_equal(got, want)
 
 
-def test_helpers_of_ours_are_built_once():
-    """The untyped IR of a kinedyn kernel helper is remembered; other code's is not."""
-    _inliner.install()
-    import kinedyn as kd
+@njit
+def _twice(a, b):
+    return add6(add6(a, b), b)
 
-    robot = kd.load("planar2r")
-    robot.fk(np.zeros(2))
-    robot.rnea(np.zeros(2), np.zeros(2), np.zeros(2))
+
+@njit
+def _thrice(a, b):
+    return add6(add6(add6(a, b), b), b)
+
+
+def test_helpers_of_ours_are_built_once():
+    """A kernel helper's untyped IR is built on its first inline and reused at every later one; others' are not."""
+    _inliner.install()
     memo = _inliner._state["memo"]
-    names = [key[0].__module__ + "." + key[0].__name__ for key in memo]
-    assert all(name.startswith("kinedyn._kernels.") for name in names)
-    assert len(names) == len(set(memo))
-    assert not any(key[0] is _leaf.py_func for key in memo)
+    a, b = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0), (0.5, 0.25, 0.125, 1.0, 2.0, 4.0)
+    assert _twice(a, b) == tuple(x + 2 * y for x, y in zip(a, b))
+    built = {key: ir for key, ir in memo.items() if key[0] is add6.py_func}
+    assert len(built) == 1
+    assert _thrice(a, b) == tuple(x + 3 * y for x, y in zip(a, b))
+    again = {key: ir for key, ir in memo.items() if key[0] is add6.py_func}
+    assert again.keys() == built.keys() and all(again[k] is built[k] for k in built)  # reused, not rebuilt
+    _inlined(np.ones(2), np.zeros(2))
+    assert not any(key[0] in (_leaf.py_func, _middle.py_func, _outer.py_func) for key in memo)  # not ours
