@@ -110,10 +110,12 @@ def test_helpers_of_ours_are_built_once():
     """A kernel helper's untyped IR is built on its first inline and reused at every later one; others' are not."""
     _inliner.install()
     memo = _inliner._state["memo"]
+    for key in [key for key in memo if key[0] is add6.py_func]:  # built by kernels compiled before this test
+        del memo[key]
     a, b = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0), (0.5, 0.25, 0.125, 1.0, 2.0, 4.0)
     assert _twice(a, b) == tuple(x + 2 * y for x, y in zip(a, b))
     built = {key: ir for key, ir in memo.items() if key[0] is add6.py_func}
-    assert len(built) == 1
+    assert len(built) == 1  # two inlines, one build
     assert _thrice(a, b) == tuple(x + 3 * y for x, y in zip(a, b))
     again = {key: ir for key, ir in memo.items() if key[0] is add6.py_func}
     assert again.keys() == built.keys() and all(again[k] is built[k] for k in built)  # reused, not rebuilt
