@@ -116,20 +116,26 @@ def check3(kd, a, b, c):
 
 
 @njit(cache=True, inline="always")
-def check_ext(kd, g, fext, flags):
+def check_gravity(g):
+    """Status of a gravity vector: shape (3,), finite."""
     if g.shape[0] != 3:
         return BAD_SHAPE
     for r in range(3):
         if not np.isfinite(g[r]):
             return NOT_FINITE
-    if flags & FEXT:
-        if fext.shape[0] != kd.shape[0] - 2 or fext.shape[1] != 6:
-            return BAD_SHAPE
-        for i in range(fext.shape[0]):
-            for r in range(6):
-                if not np.isfinite(fext[i, r]):
-                    return NOT_FINITE
     return OK
+
+
+@njit(cache=True, inline="always")
+def check_fext(kd, fext):
+    """Status of the external wrenches: shape (n, 6), finite."""
+    if fext.shape[0] != kd.shape[0] - 2 or fext.shape[1] != 6:
+        return BAD_SHAPE
+    t = 0.0
+    for i in range(fext.shape[0]):
+        for r in range(6):
+            t += fext[i, r] - fext[i, r]
+    return OK if t == 0.0 else NOT_FINITE
 
 
 @njit(cache=True, inline="always")
@@ -139,29 +145,19 @@ def pick_gravity(kd, g, flags):
     return g[0], g[1], g[2]
 
 
-@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
-        cache=True, fastmath=FASTMATH)
-def rnea(kd, q, qd, qdd, out):
-    """tau = M qdd + C qd + G + friction (model gravity, no external wrenches) into ``out`` (n,)."""
-    status = check3(kd, q, qd, qdd)
-    if status == OK:
-        gx, gy, gz = model_gravity(kd)
-        w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
-        rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, kd, 0, FRICTION, w, out)
-        status = check_out(out)
-    return check_limits(kd, q, status)
+@njit(cache=True, inline="always")
+def rnea_entry(kd, q, qd, qdd, g, check_g, fext, flags, out):
+    """The body of every RNEA entry point: check the inputs, run RNEA into ``out``, check the result and ``q``.
 
-
-@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
-        " float64[::1])", cache=True, fastmath=FASTMATH)
-def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
-    """RNEA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``).
-
-    Inlined like :func:`rnea` (not a call of ``rnea_core``), so that every option costs what the default does.
+    ``g`` is checked when ``check_g`` (entries without a gravity argument pass ``q`` and ``MODEL_GRAVITY``),
+    ``fext`` when ``flags & FEXT``. Inlined in each entry (not a call of ``rnea_core``), so that every option
+    costs what the default does.
     """
     status = check3(kd, q, qd, qdd)
-    if status == OK:
-        status = check_ext(kd, g, fext, flags)
+    if status == OK and check_g:
+        status = check_gravity(g)
+    if status == OK and flags & FEXT:
+        status = check_fext(kd, fext)
     if status == OK:
         gx, gy, gz = pick_gravity(kd, g, flags)
         w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
@@ -170,23 +166,29 @@ def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
     return check_limits(kd, q, status)
 
 
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
+        cache=True, fastmath=FASTMATH)
+def rnea(kd, q, qd, qdd, out):
+    """tau = M qdd + C qd + G + friction (model gravity, no external wrenches) into ``out`` (n,)."""
+    return rnea_entry(kd, q, qd, qdd, q, False, kd, DEFAULT, out)
+
+
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
+        " float64[::1])", cache=True, fastmath=FASTMATH)
+def rnea_ext(kd, q, qd, qdd, g, fext, flags, out):
+    """RNEA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``)."""
+    return rnea_entry(kd, q, qd, qdd, g, True, fext, flags, out)
+
+
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_g(kd, q, qd, qdd, g, flags, out):
     """RNEA with the ``FRICTION`` / ``MODEL_GRAVITY`` flags and gravity ``g``, no external wrenches.
 
     The options ``friction=`` and ``gravity=`` at one array argument more than :func:`rnea` (each costs
-    about 0.1 µs to pass), inlined like it.
+    about 0.1 µs to pass).
     """
-    status = check3(kd, q, qd, qdd)
-    if status == OK:
-        status = check_ext(kd, g, kd, 0)
-    if status == OK:
-        gx, gy, gz = pick_gravity(kd, g, flags)
-        w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
-        rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, kd, 0, flags & ~FEXT, w, out)
-        status = check_out(out)
-    return check_limits(kd, q, status)
+    return rnea_entry(kd, q, qd, qdd, g, True, kd, flags & ~FEXT, out)
 
 
 @kernel(f"int64({KIN_RO}, float64[::1], float64[:, ::1])", cache=True, fastmath=FASTMATH)
@@ -232,7 +234,7 @@ def gravity_with(kd, q, g, out):
     """Gravity torques G(q) for the gravity vector ``g`` into ``out`` (n,)."""
     status = check_vector_fast(kd, q)
     if status == OK:
-        status = check_ext(kd, g, kd, 0)
+        status = check_gravity(g)
     if status == OK:
         w = np.empty((kd.shape[0] - 2, GRAVITY_WIDTH))
         gravity_into(kd, q, 0, g[0], g[1], g[2], w, out)  # inlined: the option costs what the default does
@@ -240,27 +242,14 @@ def gravity_with(kd, q, g, out):
     return check_limits(kd, q, status)
 
 
-@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
-        cache=True, fastmath=FASTMATH)
-def aba(kd, q, qd, tau, out):
-    """qdd from tau (model gravity, friction, no external wrenches) into ``out`` (n,)."""
+@njit(cache=True, inline="always")
+def aba_entry(kd, q, qd, tau, g, check_g, fext, flags, out):
+    """The body of every ABA entry point (see :func:`rnea_entry`); ``SINGULAR`` if the inertia is not positive."""
     status = check3(kd, q, qd, tau)
-    if status == OK:
-        gx, gy, gz = model_gravity(kd)
-        w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
-        status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, kd, FRICTION, w, out, np.empty(0, np.int64))
-    if status == OK:
-        status = check_out(out)
-    return check_limits(kd, q, status)
-
-
-@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
-        " float64[::1])", cache=True, fastmath=FASTMATH)
-def aba_ext(kd, q, qd, tau, g, fext, flags, out):
-    """ABA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``)."""
-    status = check3(kd, q, qd, tau)
-    if status == OK:
-        status = check_ext(kd, g, fext, flags)
+    if status == OK and check_g:
+        status = check_gravity(g)
+    if status == OK and flags & FEXT:
+        status = check_fext(kd, fext)
     if status == OK:
         gx, gy, gz = pick_gravity(kd, g, flags)
         w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
@@ -270,95 +259,57 @@ def aba_ext(kd, q, qd, tau, g, fext, flags, out):
     return check_limits(kd, q, status)
 
 
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1])",
+        cache=True, fastmath=FASTMATH)
+def aba(kd, q, qd, tau, out):
+    """qdd from tau (model gravity, friction, no external wrenches) into ``out`` (n,)."""
+    return aba_entry(kd, q, qd, tau, q, False, kd, DEFAULT, out)
+
+
+@kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], int64,"
+        " float64[::1])", cache=True, fastmath=FASTMATH)
+def aba_ext(kd, q, qd, tau, g, fext, flags, out):
+    """ABA with explicit gravity ``g``, optional friction and external wrenches (see ``flags``)."""
+    return aba_entry(kd, q, qd, tau, g, True, fext, flags, out)
+
+
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_g(kd, q, qd, tau, g, flags, out):
     """ABA with the ``FRICTION`` / ``MODEL_GRAVITY`` flags and gravity ``g``, no external wrenches."""
-    status = check3(kd, q, qd, tau)
-    if status == OK:
-        status = check_ext(kd, g, kd, 0)
-    if status == OK:
-        gx, gy, gz = pick_gravity(kd, g, flags)
-        w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
-        status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, kd, flags & ~FEXT, w, out, np.empty(0, np.int64))
-    if status == OK:
-        status = check_out(out)
-    return check_limits(kd, q, status)
+    return aba_entry(kd, q, qd, tau, g, True, kd, flags & ~FEXT, out)
 
 
 # Options at the default's array count or one more: passing an array costs about 0.1 µs, more than an
 # option's own work, so ``friction=`` alone takes only an int more than the default and ``f_ext=`` alone
 # (model gravity) one array more, like ``gravity=`` (:func:`rnea_g`, :func:`aba_g`).
 
-@njit(cache=True, inline="always")
-def check_fext(kd, fext):
-    """Status of the external wrenches: shape (n, 6), finite."""
-    if fext.shape[0] != kd.shape[0] - 2 or fext.shape[1] != 6:
-        return BAD_SHAPE
-    t = 0.0
-    for i in range(fext.shape[0]):
-        for r in range(6):
-            t += fext[i, r] - fext[i, r]
-    return OK if t == 0.0 else NOT_FINITE
-
-
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_flags(kd, q, qd, qdd, flags, out):
     """RNEA with the model's gravity and the ``FRICTION`` bit of ``flags``, no external wrenches."""
-    status = check3(kd, q, qd, qdd)
-    if status == OK:
-        gx, gy, gz = model_gravity(kd)
-        w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
-        rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, kd, 0, flags & FRICTION, w, out)
-        status = check_out(out)
-    return check_limits(kd, q, status)
+    return rnea_entry(kd, q, qd, qdd, q, False, kd, (flags & FRICTION) | MODEL_GRAVITY, out)
 
 
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def rnea_fext(kd, q, qd, qdd, fext, flags, out):
     """RNEA with the model's gravity, the external wrenches ``fext`` (n, 6) and the ``FRICTION`` bit of ``flags``."""
-    status = check3(kd, q, qd, qdd)
-    if status == OK:
-        status = check_fext(kd, fext)
-    if status == OK:
-        gx, gy, gz = model_gravity(kd)
-        w = np.empty((kd.shape[0] - 2, RNEA_WIDTH))
-        rnea_into(kd, q, qd, qdd, 0, gx, gy, gz, fext, 0, (flags & FRICTION) | FEXT, w, out)
-        status = check_out(out)
-    return check_limits(kd, q, status)
+    return rnea_entry(kd, q, qd, qdd, q, False, fext, (flags & FRICTION) | FEXT | MODEL_GRAVITY, out)
 
 
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_flags(kd, q, qd, tau, flags, out):
     """ABA with the model's gravity and the ``FRICTION`` bit of ``flags``, no external wrenches."""
-    status = check3(kd, q, qd, tau)
-    if status == OK:
-        gx, gy, gz = model_gravity(kd)
-        w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
-        status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, kd, flags & FRICTION, w, out, np.empty(0, np.int64))
-    if status == OK:
-        status = check_out(out)
-    return check_limits(kd, q, status)
+    return aba_entry(kd, q, qd, tau, q, False, kd, (flags & FRICTION) | MODEL_GRAVITY, out)
 
 
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1], float64[::1], float64[:, ::1], int64, float64[::1])",
         cache=True, fastmath=FASTMATH)
 def aba_fext(kd, q, qd, tau, fext, flags, out):
     """ABA with the model's gravity, the external wrenches ``fext`` (n, 6) and the ``FRICTION`` bit of ``flags``."""
-    status = check3(kd, q, qd, tau)
-    if status == OK:
-        status = check_fext(kd, fext)
-    if status == OK:
-        gx, gy, gz = model_gravity(kd)
-        w = np.empty((kd.shape[0] - 2, ABA_WIDTH))
-        status = aba_core(kd, q, qd, tau, 0, 1, gx, gy, gz, fext, (flags & FRICTION) | FEXT, w, out,
-                          np.empty(0, np.int64))
-    if status == OK:
-        status = check_out(out)
-    return check_limits(kd, q, status)
+    return aba_entry(kd, q, qd, tau, q, False, fext, (flags & FRICTION) | FEXT | MODEL_GRAVITY, out)
 
 
 @kernel(f"int64({KIN_RO}, float64[::1], float64[::1])", cache=True, fastmath=FASTMATH)

@@ -40,7 +40,7 @@ import numpy as np
 from numba import njit
 
 from ._compile import kernel
-from .dynamics import check3, check_ext, pick_gravity
+from .dynamics import check3, check_gravity, pick_gravity
 from .abi import BAD_SHAPE, OK, REGRESSOR_LINK, REGRESSOR_WIDTH
 from .pose_ops import KIN_RO
 from .spatial_ops import FASTMATH, FRICTION, base_pose, cross, model_gravity, store
@@ -161,7 +161,7 @@ def regressor(kd, q, qd, qdd, g, flags, out):
     """``Y`` (n, 14 n) of one configuration into ``out``; gravity ``g`` unless ``flags & MODEL_GRAVITY``."""
     status = check3(kd, q, qd, qdd)
     if status == OK:
-        status = check_ext(kd, g, kd, 0)
+        status = check_gravity(g)
     n = kd.shape[0] - 2
     if status == OK and (out.shape[0] != n or out.shape[1] != n * P):
         status = BAD_SHAPE
